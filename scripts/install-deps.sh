@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package burrow's build, tests and benchmarks need. Idempotent: packages
+# already present are skipped, and apt-get runs only when something is missing.
+#   scripts/install-deps.sh          # core build + tests + benchmarks
+#   BURROW_WITH_ROS=1 scripts/install-deps.sh   # also the ROS 1 adapter's packages
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev
+  nlohmann-json3-dev libtbb-dev
+  libpcl-dev libembree-dev libassimp-dev liboctomap-dev libcairo2-dev
+  libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+)
+if [[ "${BURROW_WITH_ROS:-0}" == "1" ]]; then
+  packages+=(ros-core-dev libroscpp-dev librosbag-dev ros-message-generation python3-rostest)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then
+  SUDO="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

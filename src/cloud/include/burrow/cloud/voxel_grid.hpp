@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// Voxel-grid downsampling with a minimum number of points per voxel (thesis §6.2.1): voxels with
+/// fewer points are rejected as noise; each kept voxel yields the centroid of its points.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "burrow/core/types.hpp"
+
+namespace burrow {
+
+/// Parameters of VoxelGrid.
+struct VoxelGridParams {
+  double leaf_size_m{0.15};     ///< voxel edge [m]
+  std::uint32_t min_points{2};  ///< voxels with fewer points are dropped (noise filter)
+  /// @throws ConfigError on leaf_size_m <= 0, below kMinLeafSizeM or non-finite, min_points == 0.
+  void validate() const;
+};
+
+/// Smallest accepted leaf [m]; with 21-bit voxel indices it still covers +-104 m.
+inline constexpr double kMinLeafSizeM = 1e-4;
+
+/// Downsampler. Keeps its hash table between calls; not thread safe (one instance per thread).
+///
+/// Voxel (i, j, k) holds the points with floor(x / leaf) = i, etc. Indices are packed into a
+/// 64-bit key, 21 bits per axis, so |index| < 2^20: points further than 2^20 * leaf from the
+/// origin (157 km at 0.15 m) and non-finite points are skipped and counted in skipped().
+class VoxelGrid {
+ public:
+  /// @throws ConfigError if params are invalid.
+  explicit VoxelGrid(VoxelGridParams params = {});
+  /// Appends the centroids of voxels holding >= min_points points to `out` (cleared first).
+  /// Output order is deterministic for a given input order: voxels in order of first appearance.
+  /// Allocates only when the input or the number of voxels exceeds every earlier call.
+  /// @param in points [m], any frame; the output is in the same frame
+  void filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out);
+  [[nodiscard]] const VoxelGridParams& params() const { return params_; }
+  /// Points skipped by the last filter() call (non-finite or voxel index out of range).
+  [[nodiscard]] std::size_t skipped() const { return skipped_; }
+  /// Occupied voxels in the last filter() call (before the min_points test).
+  [[nodiscard]] std::size_t occupiedVoxels() const { return cells_.size(); }
+
+ private:
+  struct Cell {  // 16 bytes: float sums (as PCL), plenty for the centroid of a voxel's points
+    float sx{0.0F};
+    float sy{0.0F};
+    float sz{0.0F};
+    std::uint32_t count{0};
+  };
+  struct Slot {
+    std::uint64_t key{0};
+    std::uint32_t stamp{0};  // slot is empty unless stamp == generation_
+    std::uint32_t cell{0};
+  };
+  void grow();
+
+  VoxelGridParams params_;
+  float inv_leaf_{1.0F};
+  std::vector<Slot> slots_;
+  std::vector<Cell> cells_;
+  std::uint32_t generation_{0};
+  unsigned shift_{64};
+  std::size_t skipped_{0};
+};
+
+/// Reference: the same result computed by sorting every point by voxel (test oracle).
+/// Same voxel indexing, skipping and output order as VoxelGrid::filter(). O(n log n).
+/// @throws ConfigError if params are invalid.
+std::vector<Vec3f> voxelFilterBruteForce(const std::vector<Vec3f>& in,
+                                         const VoxelGridParams& params);
+
+}  // namespace burrow

@@ -1,0 +1,136 @@
+#include "burrow/cloud/processor.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "burrow/core/transform.hpp"
+
+namespace burrow {
+namespace {
+
+bool finitePoint(const Point& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+bool insideAny(const std::vector<Box>& boxes, const Vec3f& p) {
+  for (const Box& box : boxes) {
+    if (box.contains(p)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+CloudProcessor::CloudProcessor(CloudFilterParams params)
+    : params_((params.validate(), std::move(params))),
+      dust_(params_.dust),
+      voxel_(params_.voxel_grid) {}
+
+ProcessedCloud CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
+                                       Frame target) {
+  ProcessedCloud out;
+  process(raw, state_at_stamp, target, out);
+  return out;
+}
+
+void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp, Frame target,
+                             ProcessedCloud& out) {
+  out.stamp = raw.stamp;
+  out.frame = target;
+  out.points.clear();
+  out.counts = CloudStageCounts{};
+  CloudStageCounts& counts = out.counts;
+  counts.input = raw.points.size();
+
+  // 1-2. Invalid points and range filter (sensor frame), in one pass.
+  scratch_.clear();
+  const double eps2 = params_.origin_epsilon_m * params_.origin_epsilon_m;
+  const double min2 = params_.min_range_m * params_.min_range_m;
+  const double max2 = params_.max_range_m * params_.max_range_m;
+  for (const Point& p : raw.points) {
+    const double r2 = static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
+                      static_cast<double>(p.z) * p.z;
+    if (params_.drop_invalid && (!finitePoint(p) || r2 < eps2)) {
+      continue;
+    }
+    ++counts.valid;
+    if (params_.range_filter && !(r2 >= min2 && r2 <= max2)) {  // NaN fails too
+      continue;
+    }
+    scratch_.push_back(p);
+  }
+  counts.in_range = scratch_.size();
+
+  // 3. Dust (sensor frame, per ring).
+  if (params_.dust.enabled) {
+    dust_.apply(scratch_);
+  }
+  counts.after_dust = scratch_.size();
+
+  // 4-5. Sensor -> body, crop boxes (the wheels).
+  const Eigen::Matrix3f r_bs = params_.T_body_sensor.linear().cast<float>();
+  const Eigen::Vector3f t_bs = params_.T_body_sensor.translation().cast<float>();
+  const bool crop = params_.crop && !params_.crop_boxes_body.empty();
+  body_points_.clear();
+  for (const Point& p : scratch_) {
+    const Vec3f p_body = r_bs * p.xyz() + t_bs;
+    if (crop && insideAny(params_.crop_boxes_body, p_body)) {
+      continue;
+    }
+    body_points_.push_back(p_body);
+  }
+  counts.after_crop = body_points_.size();
+
+  // 6. Voxel grid with a minimum count per voxel (noise filter), in the body frame.
+  const std::vector<Vec3f>* body = &body_points_;
+  if (params_.voxel) {
+    voxel_.filter(body_points_, voxel_points_);
+    body = &voxel_points_;
+  }
+  counts.after_voxel = body->size();
+
+  // 7-8. Body -> target, ground truncation on z in the gravity-aligned body frame.
+  Transform3 T_target_body = Transform3::Identity();
+  switch (target) {
+    case Frame::Odometry:
+      T_target_body = state_at_stamp.odomFromBody();
+      break;
+    case Frame::GravityAlignedBody:
+      T_target_body = makeTransform({state_at_stamp.roll, state_at_stamp.pitch, 0.0}, Vec3::Zero());
+      break;
+    case Frame::Body:
+      break;
+    case Frame::Sensor:
+      T_target_body = params_.T_body_sensor.inverse();
+      break;
+  }
+  const Eigen::Matrix3f r_tb = T_target_body.linear().cast<float>();
+  const Eigen::Vector3f t_tb = T_target_body.translation().cast<float>();
+  // z_gravity_aligned = third row of R_gab_body = Ry(pitch) Rx(roll), times p_body.
+  const Eigen::RowVector3f z_row =
+      rotationFromRollPitchYaw({state_at_stamp.roll, state_at_stamp.pitch, 0.0})
+          .row(2)
+          .cast<float>();
+  const bool truncate = params_.ground_truncation;
+  const auto z_min = static_cast<float>(-params_.ground_truncation_below_m);
+  out.points.reserve(body->size());
+  for (const Vec3f& p_body : *body) {
+    if (truncate && z_row.dot(p_body) < z_min) {
+      continue;
+    }
+    out.points.push_back(r_tb * p_body + t_tb);
+  }
+  counts.output = out.points.size();
+
+  if (counts.input == 0) {
+    out.status = CloudStatus::Empty;
+  } else if (out.points.empty()) {
+    out.status = CloudStatus::Noisy;
+  } else {
+    out.status = CloudStatus::Usable;
+  }
+}
+
+}  // namespace burrow

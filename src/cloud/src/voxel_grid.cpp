@@ -1,0 +1,154 @@
+#include "burrow/cloud/voxel_grid.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "voxel_key.hpp"
+
+namespace burrow {
+namespace {
+
+constexpr std::size_t kInitialSlots = 1024;  // power of two
+// A multiply alone mixes the high (x) bits of the key poorly: x-neighbour voxels then cluster
+// in the table. One xor-shift before and after the multiply (a short Murmur3 finalizer) spreads
+// every axis over the slot bits taken from the top.
+inline std::size_t slotOf(std::uint64_t key, unsigned shift) {
+  key ^= key >> 33U;
+  key *= 0xff51afd7ed558ccdULL;
+  key ^= key >> 29U;
+  return static_cast<std::size_t>(key >> shift);
+}
+
+unsigned log2Exact(std::size_t n) {
+  unsigned b = 0;
+  while ((std::size_t{1} << b) < n) {
+    ++b;
+  }
+  return b;
+}
+
+}  // namespace
+
+VoxelGrid::VoxelGrid(VoxelGridParams params) : params_(params) {
+  params_.validate();
+  inv_leaf_ = static_cast<float>(1.0 / params_.leaf_size_m);
+  slots_.resize(kInitialSlots);
+  shift_ = 64U - log2Exact(kInitialSlots);
+}
+
+void VoxelGrid::grow() {
+  const std::size_t capacity = slots_.size() * 2;
+  std::vector<Slot> old(capacity, Slot{});  // new slots have stamp 0 != generation_ (>= 1)
+  old.swap(slots_);
+  shift_ = 64U - log2Exact(capacity);
+  const std::size_t mask = capacity - 1;
+  for (const Slot& slot : old) {
+    if (slot.stamp != generation_) {
+      continue;
+    }
+    std::size_t s = slotOf(slot.key, shift_);
+    while (slots_[s].stamp == generation_) {
+      s = (s + 1) & mask;
+    }
+    slots_[s] = slot;
+  }
+}
+
+void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
+  out.clear();
+  cells_.clear();
+  cells_.reserve(in.size());  // untouched capacity costs no memory traffic
+  skipped_ = 0;
+  if (++generation_ == 0) {  // stamp wrap-around: forget every slot explicitly
+    std::fill(slots_.begin(), slots_.end(), Slot{});
+    generation_ = 1;
+  }
+  std::size_t mask = slots_.size() - 1;
+  const std::uint32_t gen = generation_;
+
+  for (const Vec3f& p : in) {
+    const auto key = detail::voxelKey(p, inv_leaf_);
+    if (!key) {
+      ++skipped_;
+      continue;
+    }
+    std::size_t s = slotOf(*key, shift_);
+    while (true) {
+      Slot& slot = slots_[s];
+      if (slot.stamp != gen) {
+        slot = Slot{*key, gen, static_cast<std::uint32_t>(cells_.size())};
+        cells_.push_back(Cell{p.x(), p.y(), p.z(), 1});
+        if (cells_.size() * 2 > slots_.size()) {  // keep the load factor <= 0.5
+          grow();
+          mask = slots_.size() - 1;
+        }
+        break;
+      }
+      if (slot.key == *key) {
+        Cell& cell = cells_[slot.cell];
+        cell.sx += p.x();
+        cell.sy += p.y();
+        cell.sz += p.z();
+        ++cell.count;
+        break;
+      }
+      s = (s + 1) & mask;
+    }
+  }
+  const std::uint32_t min_points = params_.min_points;
+  for (const Cell& cell : cells_) {
+    if (cell.count >= min_points) {
+      const float inv = 1.0F / static_cast<float>(cell.count);
+      out.emplace_back(cell.sx * inv, cell.sy * inv, cell.sz * inv);
+    }
+  }
+}
+
+std::vector<Vec3f> voxelFilterBruteForce(const std::vector<Vec3f>& in,
+                                         const VoxelGridParams& params) {
+  params.validate();
+  const auto inv_leaf = static_cast<float>(1.0 / params.leaf_size_m);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;  // (key, input index)
+  keyed.reserve(in.size());
+  for (std::uint32_t i = 0; i < in.size(); ++i) {
+    if (const auto key = detail::voxelKey(in[i], inv_leaf)) {
+      keyed.emplace_back(*key, i);
+    }
+  }
+  std::sort(keyed.begin(), keyed.end());  // by key, then by input index
+
+  struct Group {
+    std::uint32_t first;
+    Vec3f centroid;
+  };
+  std::vector<Group> groups;
+  for (std::size_t b = 0; b < keyed.size();) {
+    std::size_t e = b;
+    // Same float arithmetic in the same order as VoxelGrid::filter.
+    float sx = 0.0F;
+    float sy = 0.0F;
+    float sz = 0.0F;
+    while (e < keyed.size() && keyed[e].first == keyed[b].first) {
+      const Vec3f& p = in[keyed[e].second];
+      sx += p.x();
+      sy += p.y();
+      sz += p.z();
+      ++e;
+    }
+    if (e - b >= params.min_points) {
+      const float inv = 1.0F / static_cast<float>(e - b);
+      groups.push_back({keyed[b].second, Vec3f(sx * inv, sy * inv, sz * inv)});
+    }
+    b = e;
+  }
+  std::sort(groups.begin(), groups.end(),
+            [](const Group& a, const Group& b) { return a.first < b.first; });
+  std::vector<Vec3f> out;
+  out.reserve(groups.size());
+  for (const Group& g : groups) {
+    out.push_back(g.centroid);
+  }
+  return out;
+}
+
+}  // namespace burrow

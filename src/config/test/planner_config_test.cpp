@@ -1,0 +1,139 @@
+#include "burrow/config/planner_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+namespace burrow::config {
+namespace {
+
+const char* kFull = R"(
+local_planner:
+  planning_frame: odometry
+  cloud:
+    min_range_m: 0.5
+    max_range_m: 60
+    sensor_pose: {xyz: [0.0, 0.0, 0.1], rpy_deg: [0, 0, 0]}
+    crop_boxes:
+      - {min: [-0.2, 0.2, -0.3], max: [0.2, 0.35, 0.1]}
+    voxel: {enabled: true, leaf_size_m: 0.12, min_points: 3}
+    dust: {enabled: true, variance_threshold_m2: 0.05}
+  history: {max_gap_s: 0.3}
+planner:
+  kind: motion_primitives
+  motion_primitives:
+    cost: {collision_buffer_m: 0.35, near_collision_buffer_m: 0.7, goal_weight: 1.0}
+    target: {control: velocity, lookahead_s: 0.4}
+    ground:
+      horizon_m: 2.5
+      azimuth_count: 61
+      fov_deg: 86
+      limits: {max_speed_mps: 0.8, non_holonomic: true}
+    aerial:
+      elevations_deg: [0, 15, -15]
+  wall_follower: {side: left, desired_distance_m: 0.3}
+)";
+
+TEST(PlannerConfig, ReadsEveryLevel) {
+  const auto c = loadLocalPlannerConfig(YamlNode::loadString(kFull, "full.yaml"));
+  EXPECT_DOUBLE_EQ(c.local_planner.cloud.max_range_m, 60.0);
+  EXPECT_DOUBLE_EQ(c.local_planner.cloud.T_body_sensor.translation().z(), 0.1);
+  ASSERT_EQ(c.local_planner.cloud.crop_boxes_body.size(), 1U);
+  EXPECT_DOUBLE_EQ(c.local_planner.cloud.voxel_grid.leaf_size_m, 0.12);
+  EXPECT_EQ(c.local_planner.cloud.voxel_grid.min_points, 3U);
+  EXPECT_TRUE(c.local_planner.cloud.dust.enabled);
+  EXPECT_DOUBLE_EQ(c.local_planner.history.max_gap_s, 0.3);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.cost.collision_buffer_m, 0.35);
+  EXPECT_EQ(c.planner.motion_primitives.target.odometry_control, ControlMode::Velocity);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.ground.horizon_m, 2.5);
+  EXPECT_NEAR(c.planner.motion_primitives.ground.fov_rad, 86.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_EQ(c.planner.motion_primitives.aerial.elevations_rad.size(), 3U);
+  EXPECT_EQ(c.planner.wall_follower.side, WallFollowerParams::Side::Left);
+  EXPECT_NE(makePlanner(c.planner), nullptr);
+}
+
+TEST(PlannerConfig, EmptyDocumentGivesDefaults) {
+  const auto c = loadLocalPlannerConfig(YamlNode::loadString("", "empty.yaml"));
+  EXPECT_EQ(c.planner.kind, "motion_primitives");
+}
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    loadLocalPlannerConfig(YamlNode::loadString(yaml, "bad.yaml"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+TEST(PlannerConfig, BadValuesNameFileLineKeyAndValue) {
+  std::string m = errorOf("planner:\n  motion_primitives:\n    cost:\n      collision_buffer_m: -0.3\n");
+  EXPECT_NE(m.find("bad.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("collision_buffer_m"), std::string::npos) << m;
+  EXPECT_NE(m.find("-0.3"), std::string::npos) << m;
+
+  m = errorOf("local_planner:\n  cloud:\n    voxel: {leaf_size_m: zero}\n");
+  EXPECT_NE(m.find("bad.yaml:3"), std::string::npos) << m;
+  EXPECT_NE(m.find("local_planner.cloud.voxel.leaf_size_m"), std::string::npos) << m;
+  EXPECT_NE(m.find("zero"), std::string::npos) << m;
+
+  m = errorOf("planner:\n  kind: teleport\n");
+  EXPECT_NE(m.find("planner.kind"), std::string::npos) << m;
+  EXPECT_NE(m.find("teleport"), std::string::npos) << m;
+
+  m = errorOf("planner:\n  motion_primitive: {}\n");
+  EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
+
+  m = errorOf("local_planner:\n  planning_frame: sensor\n");
+  EXPECT_NE(m.find("planning_frame"), std::string::npos) << m;
+
+  m = errorOf("planner:\n  motion_primitives:\n    ground: {azimuth_count: 0}\n");
+  EXPECT_NE(m.find("azimuth_count"), std::string::npos) << m;
+}
+
+// Seeded random-input test of the loader: mutations of a valid file must either load or raise a
+// ConfigError; never crash, hang or throw anything else.
+TEST(PlannerConfig, FuzzedInputIsAnErrorOrAValidConfig) {
+  const std::string base = kFull;
+  const std::string alphabet = " :-[]{},.\n0123456789eaxyz_#'\"&*!|>%@`\t";
+  std::mt19937_64 rng(20261213);
+  std::uniform_int_distribution<int> n_mut(1, 8);
+  std::uniform_int_distribution<std::size_t> pick(0, alphabet.size() - 1);
+  int loaded = 0;
+  int rejected = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    std::string text = base;
+    const int mutations = n_mut(rng);
+    for (int m = 0; m < mutations; ++m) {
+      std::uniform_int_distribution<std::size_t> pos(0, text.size() - 1);
+      const std::size_t p = pos(rng);
+      switch (rng() % 3) {
+        case 0:
+          text[p] = alphabet[pick(rng)];
+          break;
+        case 1:
+          text.insert(p, 1, alphabet[pick(rng)]);
+          break;
+        default:
+          text.erase(p, 1 + rng() % 4);
+          break;
+      }
+      if (text.empty()) {
+        text = "x";
+      }
+    }
+    try {
+      const auto c = loadLocalPlannerConfig(YamlNode::loadString(text, "fuzz.yaml"));
+      (void)makePlanner(c.planner);
+      ++loaded;
+    } catch (const ConfigError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(loaded, 0);
+}
+
+}  // namespace
+}  // namespace burrow::config

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// The local planner node without middleware (thesis §6.2, Figure "Architecture of the local
+/// planner node"): state, goal and clearance inputs, a point-cloud cycle that processes the cloud
+/// with the state at the cloud's stamp, builds the KD-tree and runs a Planner strategy.
+
+#include <memory>
+#include <string>
+
+#include "burrow/cloud/processor.hpp"
+#include "burrow/core/state_history.hpp"
+#include "burrow/planning/kd_tree.hpp"
+#include "burrow/planning/planner.hpp"
+
+namespace burrow {
+
+struct LocalPlannerParams {
+  CloudFilterParams cloud{};
+  StateHistoryParams history{};
+  /// Odometry: plan in the odometry frame (needs localisation). GravityAlignedBody: plan in the
+  /// gravity-aligned body frame from the instantaneous cloud and the attitude only, commanding
+  /// body-frame velocities (navigation without localisation, thesis ch. 7).
+  Frame planning_frame{Frame::Odometry};
+  /// Drop the floor (ground truncation) in ground mode; the aerial mode keeps it as an obstacle.
+  bool truncate_ground_in_ground_mode{true};
+  bool truncate_ground_in_aerial_mode{false};
+  std::uint32_t kd_leaf_size{12};
+  void validate() const;
+};
+
+/// Runs the local planner. Not thread safe: feed it from one thread (or serialise the callbacks).
+class LocalPlanner {
+ public:
+  /// @throws ConfigError on invalid parameters; std::invalid_argument if planner is null.
+  LocalPlanner(LocalPlannerParams params, std::unique_ptr<Planner> planner);
+
+  /// Records an odometry state. Stamps must increase strictly; others are rejected.
+  StatePushResult onState(const State& state);
+  void setGoal(const Goal& goal) { goal_ = goal; }
+  void setMobilityMode(MobilityMode mode) { mode_ = mode; }
+  void setClearance(const Clearance& clearance) { clearance_ = clearance; }
+  /// Forgets all states (e.g. when localisation is reset).
+  void resetStates() { history_.clear(); }
+
+  /// One planning cycle on a raw cloud in the sensor frame. Returns Waiting with a reason when the
+  /// state at the cloud's stamp is unknown (too old, a gap, no state yet) or the cloud is noisy.
+  const PlanResult& onCloud(const PointCloud& raw);
+
+  [[nodiscard]] const PlanResult& result() const { return result_; }
+  [[nodiscard]] const ProcessedCloud& processedCloud() const { return processed_; }
+  [[nodiscard]] const PointKdTree& obstacles() const { return tree_; }
+  [[nodiscard]] const Goal& goal() const { return goal_; }
+  [[nodiscard]] MobilityMode mobilityMode() const { return mode_; }
+  [[nodiscard]] const StateHistory& history() const { return history_; }
+  [[nodiscard]] const Planner& planner() const { return *planner_; }
+  [[nodiscard]] const LocalPlannerParams& params() const { return params_; }
+
+ private:
+  void wait(double stamp, std::string reason);
+
+  LocalPlannerParams params_;
+  std::unique_ptr<Planner> planner_;
+  CloudProcessor processor_;
+  StateHistory history_;
+  PointKdTree tree_;
+  ProcessedCloud processed_;
+  PlanResult result_;
+  Goal goal_{Goal::wallFollowing()};
+  MobilityMode mode_{MobilityMode::Ground};
+  Clearance clearance_{};
+};
+
+}  // namespace burrow

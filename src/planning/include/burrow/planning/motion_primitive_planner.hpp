@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// The motion-primitive local planner (thesis §6.2-6.3, §7.2.3, Algorithm "updated cost function").
+///
+/// Each cycle: generate primitives from the current state (circle in ground mode, sphere rows in
+/// aerial mode), find each primitive's distance to the nearest obstacle d_c over its samples with
+/// the KD-tree, cost every primitive
+///   C_c = c_col             if d_c <= collision buffer
+///       = c_ncol - d_c      if d_c <= near-collision buffer
+///       = 0                 otherwise,   with c_ncol = 100 c_gw, c_col = 100 c_ncol,
+///   C_g = a_g * c_gw        (a_g: angle between the endpoint and goal directions),
+/// and select the lowest total cost among primitives not in collision. Since C_g <= pi c_gw <
+/// c_ncol, that order is: free primitives first, then near-collision ones; if every primitive is
+/// in collision the status is Stuck and the yaw primitive is commanded.
+
+#include <cstdint>
+
+#include "burrow/planning/planner.hpp"
+
+namespace burrow {
+
+/// Parameters of the cost function [m].
+struct CostParams {
+  double collision_buffer_m{0.30};       ///< d_c at or below this is a collision [m]
+  double near_collision_buffer_m{0.60};  ///< desired distance from walls [m]
+  double goal_weight{1.0};               ///< c_gw
+  void validate() const;
+};
+
+/// How the chosen primitive becomes a Position Target.
+struct TargetParams {
+  /// Control mode in the odometry planning frame (position: endpoint + heading, as the thesis).
+  /// In the gravity-aligned body planning frame the target is always velocity control.
+  ControlMode odometry_control{ControlMode::Position};
+  double lookahead_s{0.5};    ///< time along the primitive used for the heading / velocity [s]
+  void validate() const;
+};
+
+struct MotionPrimitivePlannerParams {
+  PrimitiveParams ground{};
+  PrimitiveParams aerial{};
+  CostParams cost{};
+  TargetParams target{};
+  /// Default aerial rows {0, +15 deg, -15 deg} and ground non-holonomic limits.
+  static MotionPrimitivePlannerParams defaults();
+  void validate() const;
+};
+
+class MotionPrimitivePlanner final : public Planner {
+ public:
+  /// @throws ConfigError on invalid parameters.
+  explicit MotionPrimitivePlanner(MotionPrimitivePlannerParams params = MotionPrimitivePlannerParams::defaults());
+  [[nodiscard]] std::string_view name() const override { return "motion_primitives"; }
+  void plan(const PlanningInput& input, PlanResult& out) override;
+  [[nodiscard]] const MotionPrimitivePlannerParams& params() const { return params_; }
+
+  /// The thesis's cost of one primitive (exposed for tests).
+  [[nodiscard]] static PrimitiveEvaluation cost(double min_distance_m, double goal_angle_rad,
+                                                const CostParams& params);
+
+ private:
+  MotionPrimitivePlannerParams params_;
+  PrimitiveGenerator ground_;
+  PrimitiveGenerator aerial_;
+};
+
+}  // namespace burrow

@@ -1,0 +1,230 @@
+#include "burrow/planning/motion_primitive_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "burrow/core/angles.hpp"
+#include "burrow/core/error.hpp"
+
+namespace burrow {
+namespace {
+
+void require(bool ok, const std::string& field, double value, const char* rule) {
+  if (!ok) {
+    throw ConfigError(field + " " + rule + " (got " + std::to_string(value) + ")");
+  }
+}
+
+double angleBetween(const Vec3& a, const Vec3& b) {
+  const double na = a.norm();
+  const double nb = b.norm();
+  if (na < 1e-9 || nb < 1e-9) {
+    return 0.0;
+  }
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+double horizontalHeading(const Vec3& v, double fallback) {
+  if (v.head<2>().norm() < 1e-6) {
+    return fallback;
+  }
+  return std::atan2(v.y(), v.x());
+}
+
+}  // namespace
+
+void CostParams::validate() const {
+  require(std::isfinite(collision_buffer_m) && collision_buffer_m > 0.0,
+          "cost.collision_buffer_m", collision_buffer_m, "must be > 0");
+  require(std::isfinite(near_collision_buffer_m) && near_collision_buffer_m > collision_buffer_m,
+          "cost.near_collision_buffer_m", near_collision_buffer_m,
+          "must be greater than cost.collision_buffer_m");
+  require(std::isfinite(goal_weight) && goal_weight > 0.0, "cost.goal_weight", goal_weight,
+          "must be > 0");
+}
+
+void TargetParams::validate() const {
+  require(std::isfinite(lookahead_s) && lookahead_s > 0.0, "target.lookahead_s", lookahead_s,
+          "must be > 0");
+}
+
+MotionPrimitivePlannerParams MotionPrimitivePlannerParams::defaults() {
+  MotionPrimitivePlannerParams p;
+  p.ground.horizon_m = 2.0;
+  p.ground.speed_mps = 1.0;
+  p.ground.azimuth_count = 72;
+  p.ground.elevations_rad = {0.0};
+  // From rest, a quintic reaching the horizon at the nominal speed peaks at 1.51x that speed
+  // (f(s) = 6s^3 - 8s^4 + 3s^5, max f' = 1.512 at s = 0.6), so the limit sits above the nominal.
+  p.ground.limits.max_speed_mps = 1.6;
+  p.ground.limits.max_acceleration_mps2 = 3.0;
+  p.ground.limits.max_yaw_rate_rad_s = 2.0;
+  p.ground.limits.non_holonomic = true;
+  p.aerial.horizon_m = 2.0;
+  p.aerial.speed_mps = 1.0;
+  p.aerial.azimuth_count = 51;
+  p.aerial.elevations_rad = {0.0, deg2rad(15.0), deg2rad(-15.0)};
+  p.aerial.limits.max_speed_mps = 1.6;
+  p.aerial.limits.max_acceleration_mps2 = 3.0;
+  p.aerial.limits.max_yaw_rate_rad_s = 1.5;
+  p.aerial.limits.max_vertical_speed_mps = 0.6;
+  p.aerial.limits.non_holonomic = false;
+  return p;
+}
+
+void MotionPrimitivePlannerParams::validate() const {
+  ground.validate("primitives.ground");
+  aerial.validate("primitives.aerial");
+  cost.validate();
+  target.validate();
+}
+
+MotionPrimitivePlanner::MotionPrimitivePlanner(MotionPrimitivePlannerParams params)
+    : params_((params.validate(), std::move(params))), ground_(params_.ground), aerial_(params_.aerial) {}
+
+PrimitiveEvaluation MotionPrimitivePlanner::cost(double min_distance_m, double goal_angle_rad,
+                                                 const CostParams& params) {
+  const double c_gw = params.goal_weight;
+  const double c_ncol = 100.0 * c_gw;
+  const double c_col = 100.0 * c_ncol;
+  PrimitiveEvaluation e;
+  e.min_distance_m = min_distance_m;
+  e.goal_angle_rad = goal_angle_rad;
+  if (min_distance_m <= params.collision_buffer_m) {
+    e.collision_cost = c_col;
+    e.classification = PrimitiveClass::Collision;
+  } else if (min_distance_m <= params.near_collision_buffer_m) {
+    e.collision_cost = c_ncol - min_distance_m;
+    e.classification = PrimitiveClass::NearCollision;
+  } else {
+    e.collision_cost = 0.0;
+    e.classification = PrimitiveClass::Free;
+  }
+  e.goal_cost = goal_angle_rad * c_gw;
+  e.cost = e.collision_cost + e.goal_cost;
+  return e;
+}
+
+void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
+  const bool aerial = input.mode == MobilityMode::Aerial;
+  const PrimitiveGenerator& generator = aerial ? aerial_ : ground_;
+  const PrimitiveParams& pp = generator.params();
+  const CostParams& cp = params_.cost;
+
+  const PrimitiveStart start = startInPlanningFrame(input.state, input.frame);
+  generator.generate(start, input.mode, out.primitives);
+  const Vec3 goal = goalInPlanningFrame(input.goal, input.state, input.frame);
+  const Vec3 to_goal = goal - start.position;
+
+  const auto& prims = out.primitives.primitives;
+  const std::uint32_t n_samples = out.primitives.samples_per_primitive;
+  out.evaluations.resize(prims.size());
+  const float cap = static_cast<float>(cp.near_collision_buffer_m) * 1.0001F;
+  const float col = static_cast<float>(cp.collision_buffer_m);
+  const PointKdTree* tree = input.obstacles;
+
+  std::optional<std::uint32_t> best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::uint32_t i = 0; i < prims.size(); ++i) {
+    const Primitive& prim = prims[i];
+    float d = cap;
+    if (tree != nullptr && !tree->empty()) {
+      const Vec3f* samples = out.primitives.samples.data() + static_cast<std::size_t>(i) * n_samples;
+      for (std::uint32_t k = 0; k < n_samples; ++k) {
+        const NearestResult r = tree->nearest(samples[k], d);
+        if (r.found) {
+          d = r.distance;
+          if (d <= col) {
+            break;
+          }
+        }
+      }
+    }
+    const double d_c = std::min<double>(d, cp.near_collision_buffer_m + 1e-6);
+    const double a_g = angleBetween(prim.endpoint - start.position, to_goal);
+    PrimitiveEvaluation e = cost(d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c,
+                                 a_g, cp);
+    e.min_distance_m = d_c;
+    if (!prim.feasible) {
+      e.classification = PrimitiveClass::Infeasible;
+      e.cost = std::numeric_limits<double>::infinity();
+    }
+    out.evaluations[i] = e;
+    const bool selectable = prim.kind == PrimitiveKind::Regular &&
+                            (e.classification == PrimitiveClass::Free ||
+                             e.classification == PrimitiveClass::NearCollision);
+    if (selectable && e.cost < best_cost) {
+      best_cost = e.cost;
+      best = i;
+    }
+  }
+
+  PositionTarget& t = out.target;
+  t = PositionTarget{};
+  t.stamp = input.stamp;
+  t.mobility_mode = input.mode;
+  out.selected = best;
+  const double max_yaw_rate = pp.limits.max_yaw_rate_rad_s;
+  const bool body = input.frame != Frame::Odometry;
+
+  if (best) {
+    out.status = PlannerStatus::Running;
+    out.reason.clear();
+    const Primitive& prim = prims[*best];
+    const double tl = std::min(params_.target.lookahead_s, prim.trajectory.duration);
+    const Vec3 v_look = prim.trajectory.velocity(tl);
+    const double heading = horizontalHeading(v_look, horizontalHeading(prim.endpoint - start.position, start.heading_rad));
+    const double dyaw = angleDifference(heading, start.heading_rad);
+    t.yaw = heading;
+    t.yaw_rate = std::clamp(dyaw / tl, -max_yaw_rate, max_yaw_rate);
+    t.velocity = v_look;
+    t.position = prim.endpoint;
+    t.z_frame = ZFrame::Odometry;
+    if (body) {
+      t.xy_frame = Frame::GravityAlignedBody;
+      t.xy_control = ControlMode::Velocity;
+      t.z_control = ControlMode::Velocity;
+    } else {
+      t.xy_frame = Frame::Odometry;
+      t.xy_control = params_.target.odometry_control;
+      t.z_control = params_.target.odometry_control;
+    }
+    if (!aerial) {
+      t.velocity.z() = 0.0;
+      t.position.z() = start.position.z();
+    }
+    return;
+  }
+
+  // Every regular primitive collides (or none is feasible): yaw on the spot towards the side
+  // with more room, as the thesis's extra primitive outside the field of view does (§6.3.1).
+  out.status = PlannerStatus::Stuck;
+  out.reason = prims.empty() ? "no primitives" : "all primitives in collision";
+  double left = 0.0;
+  double right = 0.0;
+  for (std::uint32_t i = 0; i < prims.size(); ++i) {
+    if (prims[i].kind != PrimitiveKind::Regular) {
+      continue;
+    }
+    (prims[i].azimuth_rad >= 0.0 ? left : right) += out.evaluations[i].min_distance_m;
+  }
+  const double sign = left >= right ? 1.0 : -1.0;
+  double yaw_step = std::numbers::pi / 2.0;
+  if (!prims.empty() && prims.back().kind == PrimitiveKind::Yaw) {
+    out.selected = static_cast<std::uint32_t>(prims.size() - 1);
+    yaw_step = std::min(std::abs(prims.back().azimuth_rad), std::numbers::pi / 2.0);
+  }
+  t.xy_frame = body ? Frame::GravityAlignedBody : Frame::Odometry;
+  t.xy_control = body ? ControlMode::Velocity : params_.target.odometry_control;
+  t.z_control = t.xy_control;
+  t.z_frame = ZFrame::Odometry;
+  t.position = start.position;
+  t.velocity = Vec3::Zero();
+  t.yaw = wrapAngle(start.heading_rad + sign * yaw_step);
+  t.yaw_rate = sign * max_yaw_rate;
+}
+
+}  // namespace burrow

@@ -1,0 +1,91 @@
+#include "burrow/planning/kd_tree.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace burrow {
+namespace {
+
+std::vector<Vec3f> randomCloud(std::size_t n, std::uint64_t seed, float extent) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(-extent, extent);
+  std::vector<Vec3f> pts(n);
+  for (auto& p : pts) {
+    p = Vec3f(u(rng), u(rng), u(rng));
+  }
+  return pts;
+}
+
+class KdTreeOracle : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(KdTreeOracle, NearestMatchesBruteForce) {
+  const std::size_t n = GetParam();
+  const auto pts = randomCloud(n, 42 + n, 5.0F);
+  PointKdTree tree;
+  tree.build(pts);
+  ASSERT_EQ(tree.size(), n);
+  const auto queries = randomCloud(300, 7 + n, 6.0F);
+  for (const auto& q : queries) {
+    const NearestResult a = tree.nearest(q);
+    const NearestResult b = bruteForceNearest(pts, q);
+    ASSERT_EQ(a.found, b.found);
+    EXPECT_NEAR(a.distance, b.distance, 1e-5F);
+    for (float bound : {0.05F, 0.3F, 1.0F}) {
+      const NearestResult ab = tree.nearest(q, bound);
+      const NearestResult bb = bruteForceNearest(pts, q, bound);
+      ASSERT_EQ(ab.found, bb.found) << "bound " << bound;
+      if (ab.found) {
+        EXPECT_NEAR(ab.distance, bb.distance, 1e-5F);
+        EXPECT_LT(ab.distance, bound);
+      }
+    }
+  }
+}
+
+TEST_P(KdTreeOracle, RadiusSearchMatchesBruteForce) {
+  const std::size_t n = GetParam();
+  const auto pts = randomCloud(n, 99 + n, 3.0F);
+  PointKdTree tree;
+  tree.build(pts);
+  std::vector<std::uint32_t> found;
+  for (const auto& q : randomCloud(50, 5, 3.0F)) {
+    tree.radiusSearch(q, 0.8F, found);
+    std::sort(found.begin(), found.end());
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      if ((pts[i] - q).squaredNorm() < 0.8F * 0.8F) {
+        expected.push_back(i);
+      }
+    }
+    EXPECT_EQ(found, expected);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, KdTreeOracle, ::testing::Values(1, 2, 17, 500, 5000));
+
+TEST(KdTree, EmptyAndRebuild) {
+  PointKdTree tree;
+  EXPECT_FALSE(tree.nearest(Vec3f::Zero()).found);
+  tree.build(std::vector<Vec3f>{});
+  EXPECT_FALSE(tree.nearest(Vec3f::Zero()).found);
+  tree.build(std::vector<Vec3f>{Vec3f(1, 0, 0)});
+  EXPECT_NEAR(tree.nearest(Vec3f::Zero()).distance, 1.0F, 1e-6F);
+  tree.build(std::vector<Vec3f>{Vec3f(0, 2, 0), Vec3f(0, 3, 0)});
+  EXPECT_NEAR(tree.nearest(Vec3f::Zero()).distance, 2.0F, 1e-6F);
+  EXPECT_FALSE(tree.nearest(Vec3f::Zero(), 1.5F).found);
+  EXPECT_FALSE(tree.nearest(Vec3f::Zero(), 0.0F).found);
+}
+
+TEST(KdTree, DuplicatePointsAndMove) {
+  std::vector<Vec3f> pts(1000, Vec3f(1, 1, 1));
+  PointKdTree tree;
+  tree.build(pts);
+  EXPECT_NEAR(tree.nearest(Vec3f(1, 1, 2)).distance, 1.0F, 1e-6F);
+  PointKdTree moved = std::move(tree);
+  EXPECT_NEAR(moved.nearest(Vec3f(1, 1, 2)).distance, 1.0F, 1e-6F);
+}
+
+}  // namespace
+}  // namespace burrow

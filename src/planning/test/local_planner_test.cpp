@@ -1,0 +1,201 @@
+#include "burrow/planning/local_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "burrow/core/angles.hpp"
+#include "burrow/core/error.hpp"
+#include "test_scenes.hpp"
+
+namespace burrow {
+namespace {
+
+using test::makeLocalPlanner;
+using test::scanFrom;
+using test::stateAt;
+using test::tunnel;
+
+double selectedAzimuth(const PlanResult& r) {
+  return r.primitives.primitives.at(*r.selected).azimuth_rad;
+}
+
+TEST(LocalPlanner, OpenTunnelGoesForward) {
+  auto lp = makeLocalPlanner();
+  const State s = stateAt(1.0, 0.0, 0.0, 0.0, 0.5);
+  ASSERT_EQ(lp.onState(s), StatePushResult::Accepted);
+  const auto& r = lp.onCloud(scanFrom(tunnel(4.0), s));
+  ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+  EXPECT_EQ(lp.processedCloud().status, CloudStatus::Usable);
+  EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);
+  EXPECT_GT(r.target.position.x(), 1.5);
+  EXPECT_EQ(r.target.xy_control, ControlMode::Position);
+  EXPECT_EQ(r.evaluations[*r.selected].classification, PrimitiveClass::Free);
+}
+
+TEST(LocalPlanner, WallOnTheLeftTurnsAway) {
+  // A wall closing in from the left ahead of the vehicle.
+  SyntheticScene scene = tunnel(4.0);
+  scene.boxes.push_back({Vec3(0.8, 0.25, 0.0), Vec3(3.0, 2.0, 3.0)});
+  auto lp = makeLocalPlanner();
+  const State s = stateAt(1.0, 0.0, 0.0, 0.0, 0.5);
+  lp.onState(s);
+  const auto& r = lp.onCloud(scanFrom(scene, s));
+  ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+  EXPECT_LT(selectedAzimuth(r), -0.2);  // to the right, away from the wall
+  EXPECT_LT(r.target.position.y(), 0.0);
+}
+
+TEST(LocalPlanner, NarrowCorridorStaysCentred) {
+  // Closed loop: follow the chosen primitive for 0.1 s per cycle through a 1.2 m corridor,
+  // starting 10 cm off the centre line and 5 degrees off its axis.
+  const SyntheticScene scene = tunnel(1.2);
+  auto lp = makeLocalPlanner();
+  State s = stateAt(0.0, 0.0, 0.1, deg2rad(5.0), 0.0);
+  double max_offset = 0.0;
+  for (int cycle = 0; cycle < 80; ++cycle) {
+    ASSERT_EQ(lp.onState(s), StatePushResult::Accepted);
+    const auto& r = lp.onCloud(scanFrom(scene, s, 1 + cycle));
+    ASSERT_EQ(r.status, PlannerStatus::Running) << "cycle " << cycle << ": " << r.reason;
+    const Primitive& prim = r.primitives.primitives[*r.selected];
+    const double dt = 0.1;
+    const Vec3 p = prim.trajectory.position(dt);
+    const Vec3 v = prim.trajectory.velocity(dt);
+    s.stamp += dt;
+    s.position = p;
+    s.velocity = v;
+    s.acceleration = prim.trajectory.acceleration(dt);
+    if (v.head<2>().norm() > 1e-3) {
+      s.yaw = std::atan2(v.y(), v.x());
+    }
+    max_offset = std::max(max_offset, std::abs(s.position.y()));
+  }
+  EXPECT_GT(s.position.x(), 4.0);        // made progress along the corridor
+  EXPECT_LT(max_offset, 0.25);           // never closer than 0.35 m to a wall
+  EXPECT_LT(std::abs(s.position.y()), 0.2);
+  EXPECT_LT(std::abs(wrapAngle(s.yaw)), deg2rad(15.0));
+}
+
+TEST(LocalPlanner, DustAheadIsFilteredInDualReturn) {
+  SyntheticScene scene = tunnel(4.0);
+  scene.dual_return = true;
+  scene.dust.push_back({Vec3(1.6, 0.0, 0.4), 0.6, 0.9});
+  const State s = stateAt(1.0, 0.0, 0.0, 0.0, 0.5);
+  const PointCloud cloud = scanFrom(scene, s, 3);
+
+  auto unfiltered = makeLocalPlanner();
+  unfiltered.onState(s);
+  const auto& blocked = unfiltered.onCloud(cloud);
+  ASSERT_TRUE(blocked.selected.has_value());
+  EXPECT_NE(blocked.evaluations[blocked.primitives.primitives.size() / 2].classification,
+            PrimitiveClass::Free);
+
+  auto params = test::plannerParams();
+  params.cloud.dust.enabled = true;
+  params.cloud.dust.dual_return = true;
+  auto filtered = makeLocalPlanner(params);
+  filtered.onState(s);
+  const auto& r = filtered.onCloud(cloud);
+  ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+  EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);
+  EXPECT_EQ(r.evaluations[*r.selected].classification, PrimitiveClass::Free);
+}
+
+TEST(LocalPlanner, CloudOlderThanTheHistoryIsRefused) {
+  auto lp = makeLocalPlanner();
+  for (int i = 0; i <= 10; ++i) {
+    lp.onState(stateAt(10.0 + 0.1 * i, 0, 0, 0));
+  }
+  PointCloud cloud = scanFrom(tunnel(4.0), stateAt(5.0, 0, 0, 0));
+  const auto& r = lp.onCloud(cloud);
+  EXPECT_EQ(r.status, PlannerStatus::Waiting);
+  EXPECT_NE(r.reason.find("older"), std::string::npos) << r.reason;
+  // No state at all.
+  auto empty = makeLocalPlanner();
+  EXPECT_EQ(empty.onCloud(cloud).status, PlannerStatus::Waiting);
+}
+
+TEST(LocalPlanner, UsesTheStateAtTheCloudStampNotTheLatest) {
+  // The cloud was taken at x = 0; by the time it is processed the vehicle is at x = 1.
+  auto lp = makeLocalPlanner();
+  SyntheticScene scene = tunnel(4.0);
+  scene.boxes.push_back({Vec3(3.0, -2.0, 0.0), Vec3(3.2, 2.0, 3.0)});  // wall across at x = 3
+  const State then = stateAt(1.0, 0.0, 0.0, 0.0, 1.0);
+  for (int i = 0; i <= 20; ++i) {
+    ASSERT_EQ(lp.onState(stateAt(1.0 + 0.05 * i, 0.05 * i, 0.0, 0.0, 1.0)), StatePushResult::Accepted);
+  }
+  ASSERT_NE(lp.onCloud(scanFrom(scene, then)).status, PlannerStatus::Waiting);
+  float min_x = std::numeric_limits<float>::infinity();
+  for (const auto& p : lp.processedCloud().points) {
+    if (p.x() > 0.5F && std::abs(p.y()) < 1.0F && p.z() > 0.3F) {
+      min_x = std::min(min_x, p.x());
+    }
+  }
+  EXPECT_NEAR(min_x, 3.0F, 0.15F);  // the wall lands where it is in the odometry frame
+}
+
+TEST(LocalPlanner, BadInputNeverCrashes) {
+  auto lp = makeLocalPlanner();
+  const State s = stateAt(1.0, 0.0, 0.0, 0.0);
+  lp.onState(s);
+  // Empty cloud: nothing in sight, free to go.
+  PointCloud empty;
+  empty.stamp = 1.0;
+  EXPECT_EQ(lp.onCloud(empty).status, PlannerStatus::Running);
+  // Only NaN / Inf / origin points: noisy, discarded.
+  PointCloud garbage;
+  garbage.stamp = 1.0;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  garbage.points = {Point{nan, 0, 0}, Point{inf, 1, 1}, Point{0, 0, 0}, Point{0, -inf, nan}};
+  EXPECT_EQ(lp.onCloud(garbage).status, PlannerStatus::Waiting);
+  // Non-finite stamp.
+  PointCloud bad_stamp = scanFrom(tunnel(4.0), s);
+  bad_stamp.stamp = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(lp.onCloud(bad_stamp).status, PlannerStatus::Waiting);
+  // Five million points.
+  PointCloud huge;
+  huge.stamp = 1.0;
+  huge.points.resize(5'000'000);
+  for (std::size_t i = 0; i < huge.points.size(); ++i) {
+    const float a = static_cast<float>(i) * 1e-3F;
+    huge.points[i] = Point{5.0F * std::cos(a), 5.0F * std::sin(a), 0.5F + 1e-7F * static_cast<float>(i)};
+  }
+  const auto& r = lp.onCloud(huge);
+  EXPECT_NE(r.status, PlannerStatus::Waiting);
+}
+
+TEST(LocalPlanner, InvalidParametersThrow) {
+  auto p = test::plannerParams();
+  p.cloud.voxel_grid.leaf_size_m = -1.0;
+  EXPECT_THROW(makeLocalPlanner(p), ConfigError);
+  p = test::plannerParams();
+  p.planning_frame = Frame::Sensor;
+  EXPECT_THROW(makeLocalPlanner(p), ConfigError);
+  p = test::plannerParams();
+  p.history.max_gap_s = 0.0;
+  EXPECT_THROW(makeLocalPlanner(p), ConfigError);
+  EXPECT_THROW(LocalPlanner(test::plannerParams(), nullptr), std::invalid_argument);
+}
+
+TEST(LocalPlanner, BodyFramePlanningCommandsBodyVelocities) {
+  auto params = test::plannerParams();
+  params.planning_frame = Frame::GravityAlignedBody;
+  auto lp = makeLocalPlanner(params);
+  // Odometry says the vehicle is somewhere else entirely (lost localisation): irrelevant here.
+  State s = stateAt(1.0, 123.0, -45.0, 2.0, 0.5);
+  lp.onState(s);
+  SyntheticScene scene = tunnel(4.0);
+  State truth = stateAt(1.0, 0.0, 0.0, 0.0, 0.5);
+  const auto& r = lp.onCloud(scanFrom(scene, truth));
+  ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+  EXPECT_EQ(r.target.xy_frame, Frame::GravityAlignedBody);
+  EXPECT_EQ(r.target.xy_control, ControlMode::Velocity);
+  EXPECT_GT(r.target.velocity.x(), 0.0);
+  EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);
+}
+
+}  // namespace
+}  // namespace burrow

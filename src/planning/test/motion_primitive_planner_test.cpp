@@ -1,0 +1,163 @@
+#include "burrow/planning/motion_primitive_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "burrow/core/angles.hpp"
+#include "burrow/core/error.hpp"
+#include "test_scenes.hpp"
+
+namespace burrow {
+namespace {
+
+using test::scanFrom;
+using test::stateAt;
+using test::tunnel;
+
+TEST(CostFunction, MatchesTheThesisAlgorithm) {
+  CostParams p;
+  p.collision_buffer_m = 0.3;
+  p.near_collision_buffer_m = 0.6;
+  p.goal_weight = 2.0;
+  const double c_ncol = 100.0 * 2.0;
+  const double c_col = 100.0 * c_ncol;
+  auto collide = MotionPrimitivePlanner::cost(0.3, 0.5, p);
+  EXPECT_EQ(collide.classification, PrimitiveClass::Collision);
+  EXPECT_DOUBLE_EQ(collide.cost, c_col + 0.5 * 2.0);
+  auto near = MotionPrimitivePlanner::cost(0.45, 0.5, p);
+  EXPECT_EQ(near.classification, PrimitiveClass::NearCollision);
+  EXPECT_DOUBLE_EQ(near.cost, c_ncol - 0.45 + 1.0);
+  auto free = MotionPrimitivePlanner::cost(0.61, 0.5, p);
+  EXPECT_EQ(free.classification, PrimitiveClass::Free);
+  EXPECT_DOUBLE_EQ(free.cost, 1.0);
+}
+
+TEST(CostFunction, SelectionOrderIsFreeThenNearThenCollision) {
+  CostParams p;
+  // The worst free primitive (pointing away from the goal) beats the best near-collision one,
+  // which beats any colliding one.
+  const double worst_free = MotionPrimitivePlanner::cost(10.0, std::numbers::pi, p).cost;
+  const double best_near = MotionPrimitivePlanner::cost(p.near_collision_buffer_m, 0.0, p).cost;
+  const double worst_near = MotionPrimitivePlanner::cost(p.collision_buffer_m + 1e-6, std::numbers::pi, p).cost;
+  const double best_col = MotionPrimitivePlanner::cost(0.0, 0.0, p).cost;
+  EXPECT_LT(worst_free, best_near);
+  EXPECT_LT(worst_near, best_col);
+}
+
+TEST(CostFunction, InvalidParametersThrowWithTheField) {
+  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
+  p.cost.near_collision_buffer_m = 0.1;  // below the collision buffer
+  try {
+    MotionPrimitivePlanner planner(p);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("near_collision_buffer_m"), std::string::npos);
+  }
+  p = MotionPrimitivePlannerParams::defaults();
+  p.cost.goal_weight = -1.0;
+  EXPECT_THROW(MotionPrimitivePlanner{p}, ConfigError);
+  p = MotionPrimitivePlannerParams::defaults();
+  p.ground.horizon_m = 0.0;
+  EXPECT_THROW(MotionPrimitivePlanner{p}, ConfigError);
+}
+
+// Planning directly on a tree, without the cloud pipeline.
+PlanResult planOn(const std::vector<Vec3f>& obstacles, const State& s, MobilityMode mode,
+                  const Goal& goal = Goal::wallFollowing()) {
+  PointKdTree tree;
+  tree.build(obstacles);
+  MotionPrimitivePlanner planner;
+  PlanningInput in;
+  in.obstacles = &tree;
+  in.state = s;
+  in.mode = mode;
+  in.goal = goal;
+  PlanResult out;
+  planner.plan(in, out);
+  return out;
+}
+
+double selectedAzimuth(const PlanResult& r) {
+  return r.primitives.primitives.at(*r.selected).azimuth_rad;
+}
+
+TEST(MotionPrimitivePlanner, FreeSpaceGoesTowardsTheGoal) {
+  const State s = stateAt(0.0, 0.0, 0.0, 0.3);
+  auto r = planOn({}, s, MobilityMode::Ground);
+  ASSERT_EQ(r.status, PlannerStatus::Running);
+  EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);  // body-frame goal (1, 0, 0): straight ahead
+  EXPECT_NEAR(angleDifference(r.target.yaw, 0.3), 0.0, 0.1);
+  EXPECT_EQ(r.evaluations.size(), r.primitives.primitives.size());
+  // An odometry-frame goal to the left makes it turn left.
+  auto left = planOn({}, s, MobilityMode::Ground, Goal::inOdometry(Vec3(0.0, 10.0, 0.2)));
+  EXPECT_GT(selectedAzimuth(left), 0.5);
+}
+
+TEST(MotionPrimitivePlanner, AllBlockedIsStuckWithTheYawPrimitive) {
+  std::vector<Vec3f> ring;
+  for (int i = 0; i < 720; ++i) {
+    const double a = i * std::numbers::pi / 360.0;
+    for (double z : {0.0, 0.2, 0.4}) {
+      ring.emplace_back(0.25 * std::cos(a), 0.25 * std::sin(a), z);
+    }
+  }
+  auto r = planOn(ring, stateAt(0.0, 0.0, 0.0, 0.0), MobilityMode::Ground);
+  EXPECT_EQ(r.status, PlannerStatus::Stuck);
+  ASSERT_TRUE(r.selected.has_value());
+  EXPECT_EQ(r.primitives.primitives[*r.selected].kind, PrimitiveKind::Yaw);
+  EXPECT_NE(r.target.yaw_rate, 0.0);
+  EXPECT_EQ(r.target.velocity.norm(), 0.0);
+  for (std::size_t i = 0; i + 1 < r.evaluations.size(); ++i) {
+    EXPECT_TRUE(r.evaluations[i].classification == PrimitiveClass::Collision ||
+                r.evaluations[i].classification == PrimitiveClass::Infeasible);
+  }
+}
+
+TEST(MotionPrimitivePlanner, AerialModeClimbsOverALowBarrier) {
+  // A 1 m wide corridor (walls at y = +-0.5) with a barrier ahead whose top is 0.2 m below the body.
+  std::vector<Vec3f> pts;
+  for (double x = -3.0; x <= 3.0; x += 0.05) {
+    for (double z = -0.5; z <= 2.0; z += 0.05) {
+      pts.emplace_back(x, 0.5, z);
+      pts.emplace_back(x, -0.5, z);
+    }
+  }
+  for (double x = 1.2; x <= 1.3; x += 0.05) {
+    for (double y = -0.5; y <= 0.5; y += 0.05) {
+      for (double z = -0.5; z <= 0.0; z += 0.05) {
+        pts.emplace_back(x, y, z);
+      }
+    }
+  }
+  auto r = planOn(pts, stateAt(0.0, 0.0, 0.0, 0.0), MobilityMode::Aerial);
+  ASSERT_EQ(r.status, PlannerStatus::Running);
+  const auto& prim = r.primitives.primitives[*r.selected];
+  EXPECT_GT(prim.elevation_rad, 0.1);  // climbs over
+  EXPECT_NEAR(prim.azimuth_rad, 0.0, 0.15);
+  EXPECT_GT(r.target.position.z(), 0.5);
+  // Rolling, the same scene offers no way forward over the barrier.
+  auto ground = planOn(pts, stateAt(0.0, 0.0, 0.0, 0.0), MobilityMode::Ground);
+  if (ground.status == PlannerStatus::Running) {
+    EXPECT_GT(std::abs(ground.primitives.primitives[*ground.selected].azimuth_rad), 1.0);
+  }
+}
+
+TEST(MotionPrimitivePlanner, DeterministicForTheSameInput) {
+  const auto cloud = scanFrom(tunnel(2.0), stateAt(0, 0, 0.3, 0.2));
+  auto run = [&] {
+    auto lp = test::makeLocalPlanner();
+    lp.onState(stateAt(0.0, 0, 0.3, 0.2));
+    return lp.onCloud(cloud);
+  };
+  const PlanResult a = run();
+  const PlanResult b = run();
+  ASSERT_EQ(a.selected, b.selected);
+  for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
+    EXPECT_EQ(a.evaluations[i].cost, b.evaluations[i].cost);
+  }
+}
+
+}  // namespace
+}  // namespace burrow

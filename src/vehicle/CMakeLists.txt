@@ -1,0 +1,13 @@
+burrow_add_module(vehicle
+  SOURCES
+    src/vehicle_model.cpp
+    src/kinematic_vehicle.cpp
+    src/body.cpp
+    src/energy.cpp
+    src/odometry.cpp
+  PUBLIC_DEPS burrow::core)
+
+burrow_add_test(kinematic_vehicle_test SOURCES test/kinematic_vehicle_test.cpp LIBS burrow::vehicle)
+burrow_add_test(vehicle_energy_test SOURCES test/energy_test.cpp LIBS burrow::vehicle)
+burrow_add_test(vehicle_odometry_test SOURCES test/odometry_test.cpp LIBS burrow::vehicle)
+burrow_add_test(vehicle_body_test SOURCES test/body_test.cpp LIBS burrow::vehicle)

@@ -1,0 +1,7 @@
+#include "burrow/vehicle/vehicle_model.hpp"
+
+namespace burrow::sim {
+
+VehicleModel::~VehicleModel() = default;
+
+}  // namespace burrow::sim
