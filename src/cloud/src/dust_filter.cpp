@@ -194,6 +194,28 @@ std::size_t DustFilter::apply(std::vector<Point>& points) {
           seq_.push_back(*it);
         }
       }
+      // An opaque object never returns twice; a split firing is a semi-transparent medium or an
+      // edge. Edges give isolated split firings, a dust volume gives runs of them: a suspect
+      // whose ring neighbours are mostly suspects too is dust whatever its range variance.
+      if (params_.dual_neighbour_fraction <= 1.0) {
+        const auto k = static_cast<std::ptrdiff_t>(params_.half_window);
+        const auto m = static_cast<std::ptrdiff_t>(seq_.size());
+        for (std::ptrdiff_t j = 0; j < m; ++j) {
+          if ((remove_[seq_[j]] & kSuspect) == 0) {
+            continue;
+          }
+          const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(0, j - k);
+          const std::ptrdiff_t hi = std::min<std::ptrdiff_t>(m - 1, j + k);
+          std::ptrdiff_t suspects = 0;
+          for (std::ptrdiff_t q = lo; q <= hi; ++q) {
+            suspects += (remove_[seq_[q]] & kSuspect) != 0 ? 1 : 0;
+          }
+          if (static_cast<double>(suspects) >= params_.dual_neighbour_fraction * static_cast<double>(hi - lo + 1) &&
+              range_[seq_[j]] <= max_range) {
+            remove_[seq_[j]] |= kRemove;
+          }
+        }
+      }
       scoreSequence();
     }
     seq_.clear();

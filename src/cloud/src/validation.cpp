@@ -66,6 +66,7 @@ void DustFilterParams::validate() const {
   requirePositive("dust.variance_threshold_m2", variance_threshold_m2);
   requirePositive("dust.max_dust_range_m", max_dust_range_m);
   requireNonNegative("dust.dual_min_separation_m", dual_min_separation_m);
+  requireNonNegative("dust.dual_neighbour_fraction", dual_neighbour_fraction);
 }
 
 void CloudFilterParams::validate() const {

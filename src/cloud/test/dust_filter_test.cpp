@@ -208,3 +208,41 @@ TEST(DustFilterParams, InvalidValuesThrowWithTheFieldName) {
 
 }  // namespace
 }  // namespace burrow
+
+namespace burrow {
+namespace {
+
+// A dense dust cloud ahead in dual-return mode: runs of split firings are dust even where the
+// chord through the cloud is short and the range variance is low.
+TEST(DustFilterNeighbours, RunsOfSplitFiringsAreDust) {
+  SyntheticScene scene;
+  scene.tunnel_width_m = 4.0;
+  scene.tunnel_height_m = 3.0;
+  scene.dual_return = true;
+  scene.dust.push_back({Vec3(1.6, 0.0, 0.4), 0.6, 0.9});
+  scene.boxes.push_back({Vec3(8.0, -2.0, 0.0), Vec3(8.5, 2.0, 3.0)});
+  const PointCloud cloud = syntheticScan(scene, makeTransform({0, 0, 0}, Vec3(0, 0, 0.2)), LidarModel{}, 3, 1.0);
+  auto dustCount = [](const std::vector<Point>& pts) {
+    return std::count_if(pts.begin(), pts.end(), [](const Point& p) { return p.intensity > 200.0F; });
+  };
+  DustFilterParams with;
+  with.enabled = true;
+  DustFilterParams without = with;
+  without.dual_neighbour_fraction = 2.0;  // disables the rule
+  auto a = cloud.points;
+  auto b = cloud.points;
+  DustFilter(with).apply(a);
+  DustFilter(without).apply(b);
+  const auto before = dustCount(cloud.points);
+  ASSERT_GT(before, 1000);
+  EXPECT_LT(dustCount(a), dustCount(b));
+  EXPECT_LT(dustCount(a) * 10, before);
+  // Every last return (the wall behind the dust) is kept.
+  auto lasts = [](const std::vector<Point>& pts) {
+    return std::count_if(pts.begin(), pts.end(), [](const Point& p) { return p.return_type == ReturnType::Last; });
+  };
+  EXPECT_EQ(lasts(a), lasts(cloud.points));
+}
+
+}  // namespace
+}  // namespace burrow

@@ -38,13 +38,14 @@ void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
   n.read("max_range_m", p.max_range_m);
   if (auto d = n.optionalChild("dust")) {
     d->rejectUnknownKeys({"enabled", "half_window", "variance_threshold_m2", "max_dust_range_m", "dual_return",
-                          "dual_min_separation_m"});
+                          "dual_min_separation_m", "dual_neighbour_fraction"});
     d->read("enabled", p.dust.enabled);
     d->read("half_window", p.dust.half_window);
     d->read("variance_threshold_m2", p.dust.variance_threshold_m2);
     d->read("max_dust_range_m", p.dust.max_dust_range_m);
     d->read("dual_return", p.dust.dual_return);
     d->read("dual_min_separation_m", p.dust.dual_min_separation_m);
+    d->read("dual_neighbour_fraction", p.dust.dual_neighbour_fraction);
   }
   if (auto s = n.optionalChild("sensor_pose")) {
     s->rejectUnknownKeys({"xyz", "rpy_deg"});

@@ -82,6 +82,7 @@ TEST(LocalPlanner, DustAheadIsFilteredInDualReturn) {
   SyntheticScene scene = tunnel(4.0);
   scene.dual_return = true;
   scene.dust.push_back({Vec3(1.6, 0.0, 0.4), 0.6, 0.9});
+  scene.boxes.push_back({Vec3(8.0, -2.0, 0.0), Vec3(8.5, 2.0, 3.0)});  // the tunnel ends behind the dust
   const State s = stateAt(1.0, 0.0, 0.0, 0.0, 0.5);
   const PointCloud cloud = scanFrom(scene, s, 3);
 
@@ -93,11 +94,23 @@ TEST(LocalPlanner, DustAheadIsFilteredInDualReturn) {
             PrimitiveClass::Free);
 
   auto params = test::plannerParams();
+  params.cloud.voxel_grid.min_points = 2;  // the thesis's noise filter
   params.cloud.dust.enabled = true;
   params.cloud.dust.dual_return = true;
   auto filtered = makeLocalPlanner(params);
   filtered.onState(s);
   const auto& r = filtered.onCloud(cloud);
+  auto inDust = [&](const std::vector<Vec3f>& pts) {
+    int n = 0;
+    for (const auto& p : pts) {
+      n += (p.cast<double>() - scene.dust[0].center).norm() < scene.dust[0].radius_m ? 1 : 0;
+    }
+    return n;
+  };
+  const int dust_before = inDust(unfiltered.processedCloud().points);
+  const int dust_after = inDust(filtered.processedCloud().points);
+  EXPECT_GT(dust_before, 100);
+  EXPECT_LE(dust_after * 20, dust_before) << "more than 5% of the dust voxels survive";
   ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
   EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);
   EXPECT_EQ(r.evaluations[*r.selected].classification, PrimitiveClass::Free);

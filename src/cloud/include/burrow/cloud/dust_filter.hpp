@@ -44,6 +44,9 @@ struct DustFilterParams {
   double max_dust_range_m{8.0};        ///< points beyond this range are never treated as dust [m]
   bool dual_return{true};              ///< prefer the last return when a firing has two
   double dual_min_separation_m{0.3};   ///< strongest nearer than last by this much => suspect [m]
+  /// A suspect (strongest nearer than last) is dust when at least this fraction of the firings
+  /// within half_window along its ring are suspects too; > 1 disables the rule.
+  double dual_neighbour_fraction{0.5};
   /// @throws ConfigError on bad values.
   void validate() const;
 };

@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// Ray casting and closest-point queries on a static triangle mesh (Embree 3 BVH).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+
+#include "burrow/core/types.hpp"
+#include "burrow/sim/mesh.hpp"
+
+namespace burrow::sim {
+
+/// First surface hit by a ray.
+struct RayHit {
+  float distance{0.0F};          ///< along the ray [m]
+  Vec3f normal{Vec3f::UnitZ()};  ///< unit normal of the triangle by its winding (v1-v0)x(v2-v0)
+  std::uint32_t triangle{0};     ///< index into the mesh's triangles
+};
+
+/// The static geometry of a simulated environment, in the world frame.
+///
+/// Built once from a TriangleMesh (the BVH is built in the constructor). All const member
+/// functions are safe to call concurrently from any number of threads; the object must not be
+/// moved or destroyed while a query runs. Triangles are hit from both sides.
+class World {
+ public:
+  /// Builds the acceleration structure.
+  /// @throws std::invalid_argument when the mesh has no triangle, a non-finite vertex or an index
+  ///         out of range.
+  explicit World(const TriangleMesh& mesh);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Distance along a ray to the first surface.
+  /// @param origin ray origin, world frame [m]
+  /// @param unit_dir unit direction, world frame
+  /// @param max_range only hits in (0, max_range] count [m]
+  /// @return distance to the hit [m], or +infinity on a miss
+  [[nodiscard]] float castRay(const Vec3f& origin, const Vec3f& unit_dir, float max_range) const;
+
+  /// As castRay, with the normal and triangle of the hit; empty on a miss.
+  [[nodiscard]] std::optional<RayHit> intersect(const Vec3f& origin, const Vec3f& unit_dir,
+                                                float max_range) const;
+
+  /// Batched castRay from one origin (packets of 16 rays). This is the LIDAR hot path.
+  /// @param out_ranges one entry per direction: distance [m] or +infinity; must have
+  ///        unit_dirs.size() elements (checked with an assertion only)
+  void castRays(const Vec3f& origin, std::span<const Vec3f> unit_dirs, float max_range,
+                std::span<float> out_ranges) const;
+
+  /// As castRays, and also writes |cos| of the incidence angle between each ray and the surface
+  /// normal (0 on a miss) into `out_abs_cos`, which must have unit_dirs.size() elements.
+  void castRays(const Vec3f& origin, std::span<const Vec3f> unit_dirs, float max_range,
+                std::span<float> out_ranges, std::span<float> out_abs_cos) const;
+
+  /// Euclidean distance from `p` to the closest point of the mesh (closest-point BVH query).
+  /// @param p query point, world frame [m]
+  /// @param max_distance search radius [m]
+  /// @return the distance [m], or `max_distance` when no surface is closer. Accuracy is that of
+  ///         single-precision vertices (~1e-6 relative).
+  [[nodiscard]] double distanceToSurface(const Vec3& p, double max_distance) const;
+
+  /// True when the open segment from `a` to `b` [m, world frame] crosses a triangle.
+  [[nodiscard]] bool segmentHits(const Vec3& a, const Vec3& b) const;
+
+  /// Bounds of the mesh [m].
+  [[nodiscard]] Eigen::AlignedBox3f bounds() const;
+
+  /// Number of triangles.
+  [[nodiscard]] std::size_t triangleCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace burrow::sim

@@ -1,0 +1,311 @@
+#include "burrow/sim/world.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "text.hpp"
+
+namespace burrow::sim {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, §5.1.5).
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a;
+  const Vec3 ac = c - a;
+  const Vec3 ap = p - a;
+  const double d1 = ab.dot(ap);
+  const double d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) {
+    return a;
+  }
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp);
+  const double d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) {
+    return b;
+  }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    return a + ab * (d1 / (d1 - d3));
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp);
+  const double d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) {
+    return c;
+  }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    return a + ac * (d2 / (d2 - d6));
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  }
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0.0)) {
+    return a;  // degenerate triangle
+  }
+  return a + ab * (vb / denom) + ac * (vc / denom);
+}
+
+}  // namespace
+
+struct World::Impl {
+  RTCDevice device{nullptr};
+  RTCScene scene{nullptr};
+  std::vector<Vec3f> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  Eigen::AlignedBox3f box;
+
+  ~Impl() {
+    if (scene != nullptr) {
+      rtcReleaseScene(scene);
+    }
+    if (device != nullptr) {
+      rtcReleaseDevice(device);
+    }
+  }
+};
+
+namespace {
+
+struct PointQueryData {
+  const std::vector<Vec3f>* vertices;
+  const std::vector<std::array<std::uint32_t, 3>>* triangles;
+  Vec3 p;
+  double best;
+};
+
+bool pointQueryCallback(RTCPointQueryFunctionArguments* args) {
+  auto* data = static_cast<PointQueryData*>(args->userPtr);
+  const auto& tri = (*data->triangles)[args->primID];
+  const Vec3 a = (*data->vertices)[tri[0]].cast<double>();
+  const Vec3 b = (*data->vertices)[tri[1]].cast<double>();
+  const Vec3 c = (*data->vertices)[tri[2]].cast<double>();
+  const double d = (closestPointOnTriangle(data->p, a, b, c) - data->p).norm();
+  if (d < data->best) {
+    data->best = d;
+    args->query->radius = static_cast<float>(d);
+    return true;  // the query domain shrank
+  }
+  return false;
+}
+
+void initRay(RTCRayHit& rh, const Vec3f& o, const Vec3f& d, float tfar) {
+  rh.ray.org_x = o.x();
+  rh.ray.org_y = o.y();
+  rh.ray.org_z = o.z();
+  rh.ray.tnear = 0.0F;
+  rh.ray.dir_x = d.x();
+  rh.ray.dir_y = d.y();
+  rh.ray.dir_z = d.z();
+  rh.ray.time = 0.0F;
+  rh.ray.tfar = tfar;
+  rh.ray.mask = 0xFFFFFFFFU;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace
+
+World::World(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  if (mesh.empty()) {
+    throw std::invalid_argument("World: the mesh has no triangles");
+  }
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!mesh.vertices[i].allFinite()) {
+      throw std::invalid_argument(detail::format("World: vertex {} is not finite", i));
+    }
+  }
+  const auto n_vertices = mesh.vertices.size();
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (const auto idx : mesh.triangles[i]) {
+      if (idx >= n_vertices) {
+        throw std::invalid_argument(
+            detail::format("World: triangle {} indexes vertex {} of {}", i, idx, n_vertices));
+      }
+    }
+  }
+  impl_->vertices = mesh.vertices;
+  impl_->triangles = mesh.triangles;
+  impl_->box = mesh.bounds();
+
+  // One thread for the BVH build: the machine is shared and the scenes are small.
+  impl_->device = rtcNewDevice("threads=1");
+  if (impl_->device == nullptr) {
+    throw std::runtime_error(detail::format("World: rtcNewDevice failed (error {})",
+                                            static_cast<int>(rtcGetDeviceError(nullptr))));
+  }
+  impl_->scene = rtcNewScene(impl_->device);
+  // Robust traversal makes shared triangle edges watertight: no ray slips between wall quads.
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+
+  RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), n_vertices));
+  for (std::size_t i = 0; i < n_vertices; ++i) {
+    vb[3 * i + 0] = mesh.vertices[i].x();
+    vb[3 * i + 1] = mesh.vertices[i].y();
+    vb[3 * i + 2] = mesh.vertices[i].z();
+  }
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                            RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                            mesh.triangles.size()));
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    ib[3 * i + 0] = mesh.triangles[i][0];
+    ib[3 * i + 1] = mesh.triangles[i][1];
+    ib[3 * i + 2] = mesh.triangles[i][2];
+  }
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(impl_->scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(impl_->scene);
+  if (const RTCError err = rtcGetDeviceError(impl_->device); err != RTC_ERROR_NONE) {
+    throw std::runtime_error(detail::format("World: Embree error {}", static_cast<int>(err)));
+  }
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+float World::castRay(const Vec3f& origin, const Vec3f& unit_dir, float max_range) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  initRay(rh, origin, unit_dir, max_range);
+  rtcIntersect1(impl_->scene, &context, &rh);
+  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInf : rh.ray.tfar;
+}
+
+std::optional<RayHit> World::intersect(const Vec3f& origin, const Vec3f& unit_dir,
+                                       float max_range) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  initRay(rh, origin, unit_dir, max_range);
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    return std::nullopt;
+  }
+  const auto& tri = impl_->triangles[rh.hit.primID];
+  const Vec3f& a = impl_->vertices[tri[0]];
+  const Vec3f n = (impl_->vertices[tri[1]] - a).cross(impl_->vertices[tri[2]] - a);
+  const float len = n.norm();
+  return RayHit{rh.ray.tfar, len > 0.0F ? Vec3f(n / len) : Vec3f::UnitZ(), rh.hit.primID};
+}
+
+namespace {
+
+template <bool kWithCos>
+void castPackets(RTCScene scene, const Vec3f& origin, std::span<const Vec3f> dirs, float max_range,
+                 std::span<float> out_ranges, std::span<float> out_abs_cos) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 rh;
+  alignas(64) int valid[16];
+  const std::size_t n = dirs.size();
+  for (std::size_t start = 0; start < n; start += 16) {
+    const std::size_t count = std::min<std::size_t>(16, n - start);
+    for (std::size_t k = 0; k < 16; ++k) {
+      const bool active = k < count;
+      valid[k] = active ? -1 : 0;
+      const Vec3f& d = dirs[active ? start + k : start];
+      rh.ray.org_x[k] = origin.x();
+      rh.ray.org_y[k] = origin.y();
+      rh.ray.org_z[k] = origin.z();
+      rh.ray.tnear[k] = 0.0F;
+      rh.ray.dir_x[k] = d.x();
+      rh.ray.dir_y[k] = d.y();
+      rh.ray.dir_z[k] = d.z();
+      rh.ray.time[k] = 0.0F;
+      rh.ray.tfar[k] = max_range;
+      rh.ray.mask[k] = 0xFFFFFFFFU;
+      rh.ray.id[k] = static_cast<unsigned>(k);
+      rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene, &context, &rh);
+    for (std::size_t k = 0; k < count; ++k) {
+      const bool hit = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+      out_ranges[start + k] = hit ? rh.ray.tfar[k] : kInf;
+      if constexpr (kWithCos) {
+        if (hit) {
+          const Vec3f ng(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
+          const float len = ng.norm();
+          out_abs_cos[start + k] = len > 0.0F ? std::abs(ng.dot(dirs[start + k])) / len : 0.0F;
+        } else {
+          out_abs_cos[start + k] = 0.0F;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void World::castRays(const Vec3f& origin, std::span<const Vec3f> unit_dirs, float max_range,
+                     std::span<float> out_ranges) const {
+  assert(out_ranges.size() >= unit_dirs.size());
+  castPackets<false>(impl_->scene, origin, unit_dirs, max_range, out_ranges, {});
+}
+
+void World::castRays(const Vec3f& origin, std::span<const Vec3f> unit_dirs, float max_range,
+                     std::span<float> out_ranges, std::span<float> out_abs_cos) const {
+  assert(out_ranges.size() >= unit_dirs.size());
+  assert(out_abs_cos.size() >= unit_dirs.size());
+  castPackets<true>(impl_->scene, origin, unit_dirs, max_range, out_ranges, out_abs_cos);
+}
+
+double World::distanceToSurface(const Vec3& p, double max_distance) const {
+  if (!(max_distance > 0.0) || !p.allFinite()) {
+    return std::max(max_distance, 0.0);
+  }
+  PointQueryData data{&impl_->vertices, &impl_->triangles, p, max_distance};
+  alignas(16) RTCPointQuery query;
+  query.x = static_cast<float>(p.x());
+  query.y = static_cast<float>(p.y());
+  query.z = static_cast<float>(p.z());
+  query.time = 0.0F;
+  // Slightly larger than requested: float rounding must not drop a triangle at the boundary.
+  query.radius = static_cast<float>(max_distance) * (1.0F + 1e-6F) + 1e-6F;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(impl_->scene, &query, &context, pointQueryCallback, &data);
+  return std::min(data.best, max_distance);
+}
+
+bool World::segmentHits(const Vec3& a, const Vec3& b) const {
+  const Vec3 ab = b - a;
+  const double len = ab.norm();
+  if (!(len > 0.0) || !std::isfinite(len)) {
+    return false;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  initRay(rh, a.cast<float>(), (ab / len).cast<float>(), static_cast<float>(len));
+  rtcOccluded1(impl_->scene, &context, &rh.ray);
+  return rh.ray.tfar < 0.0F;  // Embree sets tfar = -inf on occlusion
+}
+
+Eigen::AlignedBox3f World::bounds() const { return impl_->box; }
+
+std::size_t World::triangleCount() const { return impl_->triangles.size(); }
+
+}  // namespace burrow::sim

@@ -1,0 +1,196 @@
+#include "burrow/sim/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace burrow::sim {
+namespace {
+
+// Closest distance from p to triangle abc, by brute force over a projection and the edges.
+double bruteForceDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const Vec3 q = p - n * n.dot(p - a);
+  // Barycentric test of the projection.
+  const Vec3 v0 = b - a;
+  const Vec3 v1 = c - a;
+  const Vec3 v2 = q - a;
+  const double d00 = v0.dot(v0);
+  const double d01 = v0.dot(v1);
+  const double d11 = v1.dot(v1);
+  const double d20 = v2.dot(v0);
+  const double d21 = v2.dot(v1);
+  const double den = d00 * d11 - d01 * d01;
+  const double v = (d11 * d20 - d01 * d21) / den;
+  const double w = (d00 * d21 - d01 * d20) / den;
+  if (v >= 0.0 && w >= 0.0 && v + w <= 1.0) {
+    return (p - q).norm();
+  }
+  auto seg = [&](const Vec3& s0, const Vec3& s1) {
+    const Vec3 d = s1 - s0;
+    const double t = std::clamp((p - s0).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (s0 + t * d - p).norm();
+  };
+  return std::min({seg(a, b), seg(b, c), seg(c, a)});
+}
+
+TriangleMesh floorPlane(double half, double z) {
+  TriangleMesh m;
+  addQuad(m, {-half, -half, z}, {half, -half, z}, {half, half, z}, {-half, half, z});
+  return m;
+}
+
+TEST(WorldTest, RayToPlaneAtKnownDistance) {
+  const World world(floorPlane(50.0, -1.25));
+  EXPECT_NEAR(world.castRay({0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, -1.0F}, 100.0F), 1.25F, 1e-4F);
+  // 45 degrees down: sqrt(2) * 1.25.
+  const Vec3f d = Vec3f(1.0F, 0.0F, -1.0F).normalized();
+  EXPECT_NEAR(world.castRay({0.3F, -0.2F, 0.0F}, d, 100.0F), std::sqrt(2.0F) * 1.25F, 1e-4F);
+}
+
+TEST(WorldTest, MissAndBeyondRangeAreInfinite) {
+  const World world(floorPlane(50.0, -1.0));
+  EXPECT_TRUE(std::isinf(world.castRay({0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, 1.0F}, 100.0F)));
+  EXPECT_TRUE(std::isinf(world.castRay({0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, -1.0F}, 0.5F)));
+  EXPECT_FALSE(world.intersect({0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 0.0F}, 100.0F).has_value());
+}
+
+TEST(WorldTest, IntersectReportsWindingNormal) {
+  const World world(floorPlane(5.0, -1.0));
+  const auto hit = world.intersect({0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, -1.0F}, 10.0F);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->distance, 1.0F, 1e-5F);
+  EXPECT_NEAR(hit->normal.z(), 1.0F, 1e-6F);
+}
+
+TEST(WorldTest, BatchedEqualsSingle) {
+  TriangleMesh mesh;
+  addBox(mesh, {-5.0, -4.0, -1.0}, {6.0, 3.0, 2.0});
+  addCylinder(mesh, {1.5, 0.5, -1.0}, 0.4, 3.0, 16);
+  const World world(mesh);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<float> nd;
+  std::vector<Vec3f> dirs(1000 + 7);  // not a multiple of 16
+  for (auto& d : dirs) {
+    d = Vec3f(nd(rng), nd(rng), nd(rng)).normalized();
+  }
+  const Vec3f origin(0.1F, -0.2F, 0.3F);
+  std::vector<float> batched(dirs.size());
+  std::vector<float> cosines(dirs.size());
+  world.castRays(origin, dirs, 7.0F, batched);
+  std::vector<float> batched2(dirs.size());
+  world.castRays(origin, dirs, 7.0F, batched2, cosines);
+  int misses = 0;
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const float single = world.castRay(origin, dirs[i], 7.0F);
+    if (std::isinf(single)) {
+      EXPECT_TRUE(std::isinf(batched[i]));
+      ++misses;
+    } else {
+      EXPECT_NEAR(batched[i], single, 1e-5F) << i;
+    }
+    EXPECT_EQ(batched[i], batched2[i]);
+    EXPECT_GE(cosines[i], 0.0F);
+    EXPECT_LE(cosines[i], 1.0F + 1e-6F);
+  }
+  // Rays towards the far corners exceed 7 m: some misses, mostly hits.
+  EXPECT_GT(misses, 0);
+  EXPECT_LT(misses, static_cast<int>(dirs.size()) / 2);
+}
+
+TEST(WorldTest, DistanceToSurfaceMatchesBruteForce) {
+  TriangleMesh mesh;
+  addBox(mesh, {-2.0, -1.0, 0.0}, {2.0, 1.0, 2.0});
+  addCylinder(mesh, {0.5, 0.0, 0.0}, 0.3, 1.0, 12);
+  // A tilted free triangle.
+  mesh.vertices.emplace_back(3.0F, 3.0F, 0.5F);
+  mesh.vertices.emplace_back(4.0F, 3.5F, 1.5F);
+  mesh.vertices.emplace_back(3.2F, 4.5F, 0.9F);
+  const auto n = static_cast<std::uint32_t>(mesh.vertices.size());
+  mesh.triangles.push_back({n - 3, n - 2, n - 1});
+  const World world(mesh);
+
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-4.0, 6.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Vec3 p(u(rng), u(rng), u(rng) * 0.5 + 1.0);
+    double brute = std::numeric_limits<double>::infinity();
+    for (const auto& t : mesh.triangles) {
+      brute = std::min(brute, bruteForceDistance(p, mesh.vertices[t[0]].cast<double>(),
+                                                 mesh.vertices[t[1]].cast<double>(),
+                                                 mesh.vertices[t[2]].cast<double>()));
+    }
+    const double max_d = 3.0;
+    EXPECT_NEAR(world.distanceToSurface(p, max_d), std::min(brute, max_d), 1e-5) << p.transpose();
+  }
+}
+
+TEST(WorldTest, DistanceToSurfaceCappedAtMax) {
+  const World world(floorPlane(1.0, 0.0));
+  EXPECT_DOUBLE_EQ(world.distanceToSurface({0.0, 0.0, 10.0}, 2.0), 2.0);
+  EXPECT_NEAR(world.distanceToSurface({0.0, 0.0, 1.5}, 2.0), 1.5, 1e-6);
+}
+
+TEST(WorldTest, SegmentHits) {
+  const World world(floorPlane(5.0, 0.0));
+  EXPECT_TRUE(world.segmentHits({0.0, 0.0, 1.0}, {0.0, 0.0, -1.0}));
+  EXPECT_FALSE(world.segmentHits({0.0, 0.0, 1.0}, {0.0, 0.0, 0.1}));
+  EXPECT_FALSE(world.segmentHits({0.0, 0.0, 1.0}, {0.0, 0.0, 1.0}));
+  EXPECT_FALSE(world.segmentHits({10.0, 0.0, 1.0}, {10.0, 0.0, -1.0}));
+}
+
+TEST(WorldTest, InvalidMeshThrows) {
+  EXPECT_THROW(World{TriangleMesh{}}, std::invalid_argument);
+  TriangleMesh nan_mesh = floorPlane(1.0, 0.0);
+  nan_mesh.vertices[0].x() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(World{nan_mesh}, std::invalid_argument);
+  TriangleMesh bad_index = floorPlane(1.0, 0.0);
+  bad_index.triangles[0][2] = 99;
+  EXPECT_THROW(World{bad_index}, std::invalid_argument);
+}
+
+TEST(WorldTest, BoundsAndMove) {
+  TriangleMesh mesh;
+  addBox(mesh, {-1.0, -2.0, -3.0}, {1.0, 2.0, 3.0});
+  World a(mesh);
+  World b(std::move(a));
+  EXPECT_TRUE(b.bounds().isApprox(Eigen::AlignedBox3f(Vec3f(-1, -2, -3), Vec3f(1, 2, 3))));
+  EXPECT_EQ(b.triangleCount(), 12U);
+  EXPECT_NEAR(b.castRay({0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 0.0F}, 10.0F), 1.0F, 1e-5F);
+}
+
+TEST(WorldTest, ConcurrentQueriesAgree) {
+  TriangleMesh mesh;
+  addBox(mesh, {-3.0, -3.0, -3.0}, {3.0, 3.0, 3.0});
+  const World world(mesh);
+  std::vector<Vec3f> dirs;
+  for (int i = 0; i < 256; ++i) {
+    const float a = 0.0245F * static_cast<float>(i);
+    dirs.emplace_back(std::cos(a), std::sin(a), 0.1F);
+    dirs.back().normalize();
+  }
+  std::vector<float> reference(dirs.size());
+  world.castRays(Vec3f::Zero(), dirs, 100.0F, reference);
+  std::vector<std::vector<float>> results(2, std::vector<float>(dirs.size()));
+  std::vector<std::thread> threads;
+  for (auto& r : results) {
+    threads.emplace_back([&world, &dirs, &r] {
+      for (int k = 0; k < 50; ++k) {
+        world.castRays(Vec3f::Zero(), dirs, 100.0F, r);
+      }
+    });
+  }
+  for (auto& t : threads) {
+    t.join();
+  }
+  for (const auto& r : results) {
+    EXPECT_EQ(r, reference);
+  }
+}
+
+}  // namespace
+}  // namespace burrow::sim
