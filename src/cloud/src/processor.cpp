@@ -44,11 +44,25 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
   CloudStageCounts& counts = out.counts;
   counts.input = raw.points.size();
 
-  // 1-2. Invalid points and range filter (sensor frame), in one pass.
-  scratch_.clear();
+  // 1-2. Invalid points and range filter (sensor frame); without the dust filter, which needs
+  // the rings, the transform to the body and the crop boxes (4-5) run in the same pass.
   const double eps2 = params_.origin_epsilon_m * params_.origin_epsilon_m;
   const double min2 = params_.min_range_m * params_.min_range_m;
   const double max2 = params_.max_range_m * params_.max_range_m;
+  const Eigen::Matrix3f r_bs = params_.T_body_sensor.linear().cast<float>();
+  const Eigen::Vector3f t_bs = params_.T_body_sensor.translation().cast<float>();
+  const bool crop = params_.crop && !params_.crop_boxes_body.empty();
+  const bool dust = params_.dust.enabled;
+  scratch_.clear();
+  body_points_.clear();
+  body_points_.reserve(raw.points.size());
+  auto toBody = [&](const Point& p) {
+    const Vec3f p_body = r_bs * p.xyz() + t_bs;
+    if (!(crop && insideAny(params_.crop_boxes_body, p_body))) {
+      body_points_.push_back(p_body);
+    }
+  };
+  std::size_t in_range = 0;
   for (const Point& p : raw.points) {
     const double r2 = static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
                       static_cast<double>(p.z) * p.z;
@@ -59,27 +73,24 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
     if (params_.range_filter && !(r2 >= min2 && r2 <= max2)) {  // NaN fails too
       continue;
     }
-    scratch_.push_back(p);
-  }
-  counts.in_range = scratch_.size();
-
-  // 3. Dust (sensor frame, per ring).
-  if (params_.dust.enabled) {
-    dust_.apply(scratch_);
-  }
-  counts.after_dust = scratch_.size();
-
-  // 4-5. Sensor -> body, crop boxes (the wheels).
-  const Eigen::Matrix3f r_bs = params_.T_body_sensor.linear().cast<float>();
-  const Eigen::Vector3f t_bs = params_.T_body_sensor.translation().cast<float>();
-  const bool crop = params_.crop && !params_.crop_boxes_body.empty();
-  body_points_.clear();
-  for (const Point& p : scratch_) {
-    const Vec3f p_body = r_bs * p.xyz() + t_bs;
-    if (crop && insideAny(params_.crop_boxes_body, p_body)) {
-      continue;
+    ++in_range;
+    if (dust) {
+      scratch_.push_back(p);
+    } else {
+      toBody(p);
     }
-    body_points_.push_back(p_body);
+  }
+  counts.in_range = in_range;
+
+  // 3. Dust (sensor frame, per ring), then 4-5. sensor -> body and crop boxes (the wheels).
+  if (dust) {
+    dust_.apply(scratch_);
+    counts.after_dust = scratch_.size();
+    for (const Point& p : scratch_) {
+      toBody(p);
+    }
+  } else {
+    counts.after_dust = in_range;
   }
   counts.after_crop = body_points_.size();
 
