@@ -1,0 +1,124 @@
+// `burrow sim FILE.yaml --out DIR`: the multiple-environment unit-test simulator (thesis §9.3).
+// Progress goes to stderr (one line per finished environment), the results table to stdout.
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "burrow/config/scenario_config.hpp"
+#include "burrow/core/error.hpp"
+#include "burrow/planning/planner_factory.hpp"
+#include "burrow/scenario/report.hpp"
+#include "burrow/scenario/runner.hpp"
+#include "commands.hpp"
+
+namespace burrow::apps {
+namespace {
+
+struct SimOptions {
+  std::string file;
+  std::string out;
+  unsigned jobs{0};
+  std::optional<std::uint64_t> seed;
+  std::string planner;
+  std::string filter;
+  bool quiet{false};
+};
+
+int runSim(const SimOptions& o) {
+  scenario::Suite suite;
+  std::vector<scenario::PreparedRun> runs;
+  try {
+    suite = config::loadSuiteFile(o.file);
+    if (o.seed) {
+      suite.seed = *o.seed;
+    }
+    if (!o.planner.empty()) {
+      const auto names = plannerNames();
+      if (std::find(names.begin(), names.end(), o.planner) == names.end()) {
+        fmt::print(stderr,
+                   "burrow sim: --planner must be one of motion_primitives, wall_follower, "
+                   "potential_field (got '{}')\n",
+                   o.planner);
+        return 2;
+      }
+      for (auto& env : suite.environments) {
+        env.planner.planner.kind = o.planner;
+      }
+    }
+    if (!o.filter.empty()) {
+      std::erase_if(suite.environments, [&](const scenario::ScenarioEnvironment& e) {
+        return e.name.find(o.filter) == std::string::npos;
+      });
+      if (suite.environments.empty()) {
+        fmt::print(stderr, "burrow sim: no environment name contains '{}'\n", o.filter);
+        return 2;
+      }
+    }
+    runs = scenario::prepareRuns(suite);
+    // Build every component once up front so that bad parameters are input errors (exit 2).
+    for (const auto& r : runs) {
+      if (r.spec->enabled) {
+        makePlanner(r.spec->planner.planner);
+        r.spec->planner.local_planner.validate();
+      }
+    }
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "burrow sim: {}\n", e.what());
+    return 2;
+  }
+
+  fmt::print(stderr, "burrow sim: {} ({} runs, seed {})\n", suite.name, runs.size(), suite.seed);
+  scenario::RunSuiteOptions ro;
+  ro.jobs = o.jobs;
+  ro.on_finished = [&](const scenario::RunResult& r, std::size_t done, std::size_t total) {
+    if (o.quiet) {
+      return;
+    }
+    fmt::print(stderr, "[{:>3}/{}] {:<32} {:<11}{} t={:.1f}s dist={:.1f}m rtf={:.0f}x\n", done,
+               total, r.id, scenario::toString(r.status),
+               r.met() ? "" : fmt::format(" (expected {})", scenario::toString(r.expected)),
+               r.event_time_s, r.distance_m, r.real_time_factor);
+  };
+  const scenario::SuiteResult result = scenario::runSuite(runs, suite.sim, ro);
+  for (const auto& r : result.runs) {
+    if (r.status == scenario::Status::Incomplete) {
+      fmt::print(stderr, "burrow sim: {}: {}\n", r.id, r.reason);
+    }
+  }
+  std::cout << scenario::formatTable(result) << std::flush;
+  try {
+    scenario::writeReport(result, suite, o.out);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "burrow sim: {}\n", e.what());
+    return 2;
+  }
+  fmt::print(stderr, "burrow sim: wrote {}/results.json and {}/index.html\n", o.out, o.out);
+  return result.allMet() ? 0 : 1;
+}
+
+}  // namespace
+
+void registerSimCommand(CLI::App& app, Action& action) {
+  auto opts = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sim", "Run the simulator on a suite of environments (scenario YAML, see docs/scenarios.md)");
+  sub->add_option("file", opts->file, "Scenario file")->required();
+  sub->add_option("--out", opts->out, "Output directory for results.json, index.html and images")
+      ->required();
+  sub->add_option("--jobs,-j", opts->jobs, "Parallel runs (default: all cores)");
+  sub->add_option("--seed", opts->seed, "Override the suite seed");
+  sub->add_option("--planner", opts->planner,
+                  "Override the planner kind of every environment "
+                  "(motion_primitives, wall_follower, potential_field)");
+  sub->add_option("--filter", opts->filter, "Run only environments whose name contains this");
+  sub->add_flag("--quiet,-q", opts->quiet, "No progress lines");
+  sub->callback([opts, &action] { action = [opts] { return runSim(*opts); }; });
+}
+
+}  // namespace burrow::apps

@@ -1,0 +1,617 @@
+#include "burrow/config/scenario_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "burrow/config/planner_config.hpp"
+#include "burrow/core/angles.hpp"
+#include "burrow/core/transform.hpp"
+
+namespace burrow::config {
+namespace {
+
+using scenario::ScenarioEnvironment;
+using scenario::Status;
+
+template <class... Ts>
+struct Overloaded : Ts... {
+  using Ts::operator()...;
+};
+
+void readCorridor(const YamlNode& n, sim::CorridorParams& p) {
+  n.read("width_m", p.width_m);
+  n.read("length_m", p.length_m);
+  n.read("height_m", p.height_m);
+}
+
+void readNestedCorridor(const YamlNode& n, sim::CorridorParams& p) {
+  if (auto c = n.optionalChild("corridor")) {
+    c->rejectUnknownKeys({"width_m", "length_m", "height_m"});
+    readCorridor(*c, p);
+  }
+}
+
+/// Reads the generator parameters (every key but `type`) into `params`, then validates them.
+void readGenerator(const YamlNode& n, scenario::GeneratorParams& params) {
+  std::visit(
+      Overloaded{
+          [&](sim::CorridorParams& p) {
+            n.rejectUnknownKeys({"type", "width_m", "length_m", "height_m"});
+            readCorridor(n, p);
+          },
+          [&](sim::CornerParams& p) {
+            n.rejectUnknownKeys({"type", "angle_deg", "width_m", "leg1_m", "leg2_m", "height_m"});
+            n.read("angle_deg", p.angle_deg);
+            n.read("width_m", p.width_m);
+            n.read("leg1_m", p.leg1_m);
+            n.read("leg2_m", p.leg2_m);
+            n.read("height_m", p.height_m);
+          },
+          [&](sim::CurveParams& p) {
+            n.rejectUnknownKeys({"type", "radius_m", "sweep_deg", "width_m", "lead_m", "height_m"});
+            n.read("radius_m", p.radius_m);
+            n.read("sweep_deg", p.sweep_deg);
+            n.read("width_m", p.width_m);
+            n.read("lead_m", p.lead_m);
+            n.read("height_m", p.height_m);
+          },
+          [&](sim::SinusoidMazeParams& p) {
+            n.rejectUnknownKeys({"type", "length_m", "amplitude_m", "wavelength_m", "width_m",
+                                 "height_m", "doorway_width_m", "narrow_width_m", "narrow_length_m",
+                                 "pillar_radius_m", "station_spacing_m", "seed"});
+            n.read("length_m", p.length_m);
+            n.read("amplitude_m", p.amplitude_m);
+            n.read("wavelength_m", p.wavelength_m);
+            n.read("width_m", p.width_m);
+            n.read("height_m", p.height_m);
+            n.read("doorway_width_m", p.doorway_width_m);
+            n.read("narrow_width_m", p.narrow_width_m);
+            n.read("narrow_length_m", p.narrow_length_m);
+            n.read("pillar_radius_m", p.pillar_radius_m);
+            n.read("station_spacing_m", p.station_spacing_m);
+            n.read("seed", p.seed);
+          },
+          [&](sim::VerticalSinusoidParams& p) {
+            n.rejectUnknownKeys({"type", "length_m", "width_m", "height_m", "path_amplitude_m",
+                                 "path_wavelength_m", "obstacle_height_m", "obstacle_depth_m",
+                                 "spacing_m", "seed"});
+            n.read("length_m", p.length_m);
+            n.read("width_m", p.width_m);
+            n.read("height_m", p.height_m);
+            n.read("path_amplitude_m", p.path_amplitude_m);
+            n.read("path_wavelength_m", p.path_wavelength_m);
+            n.read("obstacle_height_m", p.obstacle_height_m);
+            n.read("obstacle_depth_m", p.obstacle_depth_m);
+            n.read("spacing_m", p.spacing_m);
+            n.read("seed", p.seed);
+          },
+          [&](sim::JunctionParams& p) {
+            n.rejectUnknownKeys(
+                {"type", "y_shape", "arm_angle_deg", "width_m", "stem_m", "arm_m", "height_m"});
+            n.read("y_shape", p.y_shape);
+            n.read("arm_angle_deg", p.arm_angle_deg);
+            n.read("width_m", p.width_m);
+            n.read("stem_m", p.stem_m);
+            n.read("arm_m", p.arm_m);
+            n.read("height_m", p.height_m);
+          },
+          [&](sim::MultiPathParams& p) {
+            n.rejectUnknownKeys({"type", "entry_m", "loop_length_m", "wide_width_m",
+                                 "medium_width_m", "narrow_width_m", "block_width_m", "width_m",
+                                 "height_m"});
+            n.read("entry_m", p.entry_m);
+            n.read("loop_length_m", p.loop_length_m);
+            n.read("wide_width_m", p.wide_width_m);
+            n.read("medium_width_m", p.medium_width_m);
+            n.read("narrow_width_m", p.narrow_width_m);
+            n.read("block_width_m", p.block_width_m);
+            n.read("width_m", p.width_m);
+            n.read("height_m", p.height_m);
+          },
+          [&](sim::RoughTunnelParams& p) {
+            n.rejectUnknownKeys({"type", "length_m", "width_m", "height_m", "winding_amplitude_m",
+                                 "winding_wavelength_m", "roughness_m", "feature_size_m",
+                                 "wall_resolution_m", "seed"});
+            n.read("length_m", p.length_m);
+            n.read("width_m", p.width_m);
+            n.read("height_m", p.height_m);
+            n.read("winding_amplitude_m", p.winding_amplitude_m);
+            n.read("winding_wavelength_m", p.winding_wavelength_m);
+            n.read("roughness_m", p.roughness_m);
+            n.read("feature_size_m", p.feature_size_m);
+            n.read("wall_resolution_m", p.wall_resolution_m);
+            n.read("seed", p.seed);
+          },
+          [&](sim::DustyTunnelParams& p) {
+            n.rejectUnknownKeys(
+                {"type", "corridor", "clouds", "cloud_radius_m", "density", "seed"});
+            readNestedCorridor(n, p.corridor);
+            n.read("clouds", p.clouds);
+            n.read("cloud_radius_m", p.cloud_radius_m);
+            n.read("density", p.density);
+            n.read("seed", p.seed);
+          },
+          [&](sim::BarrierTunnelParams& p) {
+            n.rejectUnknownKeys(
+                {"type", "corridor", "barrier_x_m", "barrier_height_m", "barrier_thickness_m"});
+            readNestedCorridor(n, p.corridor);
+            n.read("barrier_x_m", p.barrier_x_m);
+            n.read("barrier_height_m", p.barrier_height_m);
+            n.read("barrier_thickness_m", p.barrier_thickness_m);
+          },
+      },
+      params);
+  std::visit([&](const auto& p) { n.validate(p); }, params);
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& s : names) {
+    out += out.empty() ? "" : ", ";
+    out += s;
+  }
+  return out;
+}
+
+Transform3 readPose(const YamlNode& n) {
+  n.rejectUnknownKeys({"xyz", "rpy_deg"});
+  Vec3 xyz = Vec3::Zero();
+  Vec3 rpy = Vec3::Zero();
+  n.read("xyz", xyz);
+  n.read("rpy_deg", rpy);
+  return makeTransform({deg2rad(rpy.x()), deg2rad(rpy.y()), deg2rad(rpy.z())}, xyz);
+}
+
+std::pair<double, double> readRange(const YamlNode& n, std::string_view key) {
+  std::vector<double> v;
+  n.read(key, v);
+  if (v.size() != 2 || v[1] < v[0]) {
+    n.fail(key, "expected [min, max] with min <= max");
+  }
+  return {v[0], v[1]};
+}
+
+Status readStatus(const YamlNode& n, std::string_view key) {
+  Status s = Status::Successful;
+  n.readEnum(key, s, scenario::parseStatus,
+             "successful, stuck, collided, timeout, in_progress, incomplete, not_testing");
+  return s;
+}
+
+MobilityMode parseModeOrFail(const YamlNode& parent, std::string_view key,
+                             const std::string& text) {
+  auto m = parseMobilityMode(text);
+  if (!m) {
+    parent.fail(key, "expected ground or aerial", text);
+  }
+  return *m;
+}
+
+void readLidar(const YamlNode& n, sim::LidarParams& p) {
+  n.rejectUnknownKeys({"rings", "min_elevation_deg", "max_elevation_deg", "azimuth_steps",
+                       "horizontal_fov_deg", "rate_hz", "min_range_m", "max_range_m",
+                       "range_noise_std_m", "dual_return"});
+  n.read("rings", p.rings);
+  n.readDegrees("min_elevation_deg", p.min_elevation_rad);
+  n.readDegrees("max_elevation_deg", p.max_elevation_rad);
+  n.read("azimuth_steps", p.azimuth_steps);
+  n.readDegrees("horizontal_fov_deg", p.horizontal_fov_rad);
+  n.read("rate_hz", p.rate_hz);
+  n.read("min_range_m", p.min_range_m);
+  n.read("max_range_m", p.max_range_m);
+  n.read("range_noise_std_m", p.range_noise_std_m);
+  n.read("dual_return", p.dual_return);
+  n.validate(p);
+}
+
+void readOdometry(const YamlNode& n, sim::OdometryNoiseParams& p) {
+  n.rejectUnknownKeys({"rate_hz", "position_noise_std_m", "yaw_noise_std_deg",
+                       "velocity_noise_std_mps", "drift_mps", "yaw_drift_deg_s", "dropouts",
+                       "jumps"});
+  n.read("rate_hz", p.rate_hz);
+  n.read("position_noise_std_m", p.position_noise_std_m);
+  n.readDegrees("yaw_noise_std_deg", p.yaw_noise_std_rad);
+  n.read("velocity_noise_std_mps", p.velocity_noise_std_mps);
+  n.read("drift_mps", p.drift_mps);
+  n.readDegrees("yaw_drift_deg_s", p.yaw_drift_rad_s);
+  if (auto d = n.optionalChild("dropouts")) {
+    p.dropouts.clear();
+    for (const auto& e : d->elements()) {
+      e.rejectUnknownKeys({"start_s", "end_s"});
+      sim::OdometryNoiseParams::Interval iv;
+      e.read("start_s", iv.start_s);
+      e.read("end_s", iv.end_s);
+      if (!(iv.end_s > iv.start_s)) {
+        e.fail("end_s", "must be > start_s", std::to_string(iv.end_s));
+      }
+      p.dropouts.push_back(iv);
+    }
+  }
+  if (auto j = n.optionalChild("jumps")) {
+    p.jumps.clear();
+    for (const auto& e : j->elements()) {
+      e.rejectUnknownKeys({"time_s", "offset_m", "yaw_deg"});
+      sim::OdometryNoiseParams::Jump jump;
+      e.read("time_s", jump.time_s);
+      e.read("offset_m", jump.offset_m);
+      e.readDegrees("yaw_deg", jump.yaw_rad);
+      p.jumps.push_back(jump);
+    }
+  }
+  try {
+    p.validate("odometry");
+  } catch (const std::exception& e) {
+    n.failValidation(e);
+  }
+}
+
+void readVehicle(const YamlNode& n, scenario::VehicleSetup& v) {
+  n.rejectUnknownKeys({"body", "kinematics", "energy", "wheel_crop_margin_m"});
+  if (auto b = n.optionalChild("body")) {
+    b->rejectUnknownKeys(
+        {"radius_m", "half_height_m", "wheel_radius_m", "wheel_width_m", "wheel_offset_y_m"});
+    b->read("radius_m", v.body.radius_m);
+    b->read("half_height_m", v.body.half_height_m);
+    b->read("wheel_radius_m", v.body.wheel_radius_m);
+    b->read("wheel_width_m", v.body.wheel_width_m);
+    b->read("wheel_offset_y_m", v.body.wheel_offset_y_m);
+    try {
+      v.body.validate("vehicle.body");
+    } catch (const std::exception& e) {
+      b->failValidation(e);
+    }
+  }
+  if (auto k = n.optionalChild("kinematics")) {
+    k->rejectUnknownKeys({"horizon_s", "max_yaw_rate_rad_s", "max_vertical_speed_mps",
+                          "max_speed_mps", "wheel_radius_m", "limit_ground_yaw_rate"});
+    k->read("horizon_s", v.kinematics.horizon_s);
+    k->read("max_yaw_rate_rad_s", v.kinematics.max_yaw_rate_rad_s);
+    k->read("max_vertical_speed_mps", v.kinematics.max_vertical_speed_mps);
+    k->read("max_speed_mps", v.kinematics.max_speed_mps);
+    k->read("wheel_radius_m", v.kinematics.wheel_radius_m);
+    k->read("limit_ground_yaw_rate", v.kinematics.limit_ground_yaw_rate);
+    try {
+      v.kinematics.validate("vehicle.kinematics");
+    } catch (const std::exception& e) {
+      k->failValidation(e);
+    }
+  }
+  if (auto e = n.optionalChild("energy")) {
+    e->rejectUnknownKeys({"rolling_power_w", "rolling_power_per_mps_w", "hover_power_w",
+                          "flying_power_per_mps_w", "climb_power_per_mps_w", "idle_power_w"});
+    e->read("rolling_power_w", v.energy.rolling_power_w);
+    e->read("rolling_power_per_mps_w", v.energy.rolling_power_per_mps_w);
+    e->read("hover_power_w", v.energy.hover_power_w);
+    e->read("flying_power_per_mps_w", v.energy.flying_power_per_mps_w);
+    e->read("climb_power_per_mps_w", v.energy.climb_power_per_mps_w);
+    e->read("idle_power_w", v.energy.idle_power_w);
+    try {
+      v.energy.validate("vehicle.energy");
+    } catch (const std::exception& err) {
+      e->failValidation(err);
+    }
+  }
+  n.read("wheel_crop_margin_m", v.wheel_crop_margin_m);
+  if (v.wheel_crop_margin_m < 0.0) {
+    n.fail("wheel_crop_margin_m", "must be >= 0", std::to_string(v.wheel_crop_margin_m));
+  }
+}
+
+}  // namespace
+
+void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool allow_source,
+                            const std::filesystem::path& base_dir) {
+  if (!n.isMap()) {
+    n.fail("", "expected a mapping of environment options");
+  }
+  if (allow_source) {
+    n.rejectUnknownKeys({"name",  "enabled",  "builtin",  "generator",        "meshes",
+                         "seed",  "start",    "success",  "success_margin_m", "ceiling_height_m",
+                         "modes", "expected", "goal",     "timeout_s",        "stuck_time_s",
+                         "lidar", "dust",     "odometry", "planner",          "vehicle"});
+  } else {
+    n.rejectUnknownKeys({"start", "success", "success_margin_m", "ceiling_height_m", "modes",
+                         "expected", "goal", "timeout_s", "stuck_time_s", "lidar", "dust",
+                         "odometry", "planner", "vehicle"});
+  }
+  if (allow_source) {
+    n.read("enabled", env.enabled);
+    const int sources =
+        (n.has("builtin") ? 1 : 0) + (n.has("generator") ? 1 : 0) + (n.has("meshes") ? 1 : 0);
+    if (sources > 1) {
+      n.fail("builtin", "give exactly one of builtin, generator, meshes");
+    }
+    if (n.has("builtin")) {
+      env.source.kind = scenario::EnvironmentSource::Kind::Builtin;
+      n.read("builtin", env.source.builtin);
+      const auto names = sim::builtinEnvironmentNames();
+      if (std::find(names.begin(), names.end(), env.source.builtin) == names.end()) {
+        n.fail("builtin", "unknown built-in environment; known: " + joinNames(names),
+               env.source.builtin);
+      }
+    } else if (auto g = n.optionalChild("generator")) {
+      env.source.kind = scenario::EnvironmentSource::Kind::Generator;
+      std::string type;
+      if (!g->has("type")) {
+        g->fail("type",
+                "required key is missing; one of " + joinNames(scenario::generatorTypeNames()));
+      }
+      g->read("type", type);
+      auto params = scenario::defaultGeneratorParams(type);
+      if (!params) {
+        g->fail("type", "expected one of " + joinNames(scenario::generatorTypeNames()), type);
+      }
+      readGenerator(*g, *params);
+      env.source.generator = *params;
+    } else if (auto m = n.optionalChild("meshes")) {
+      env.source.kind = scenario::EnvironmentSource::Kind::Meshes;
+      env.source.meshes.clear();
+      const auto elements = m->elements();
+      if (elements.empty()) {
+        n.fail("meshes", "needs at least one mesh file");
+      }
+      for (const auto& e : elements) {
+        e.rejectUnknownKeys({"file", "scale", "pose"});
+        scenario::MeshSource src;
+        std::string file;
+        if (!e.has("file")) {
+          e.fail("file", "required key is missing");
+        }
+        e.read("file", file);
+        src.path = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file)
+                                                             : base_dir / file;
+        e.read("scale", src.scale);
+        if (!(src.scale > 0.0)) {
+          e.fail("scale", "must be > 0", std::to_string(src.scale));
+        }
+        if (auto p = e.optionalChild("pose")) {
+          src.pose = readPose(*p);
+        }
+        if (!std::filesystem::exists(src.path)) {
+          e.fail("file", "mesh file not found: " + src.path.string(), file);
+        }
+        env.source.meshes.push_back(std::move(src));
+      }
+    } else {
+      env.source.kind = scenario::EnvironmentSource::Kind::Builtin;
+      if (env.source.builtin.empty()) {
+        env.source.builtin = env.name;  // a built-in may be named by its environment name
+      }
+    }
+    if (n.has("seed")) {
+      std::uint64_t seed = 0;
+      n.read("seed", seed);
+      env.seed = seed;
+    }
+  }
+  if (auto s = n.optionalChild("start")) {
+    s->rejectUnknownKeys({"position", "yaw_deg"});
+    if (s->has("position")) {
+      Vec3 p;
+      s->read("position", p);
+      env.start_position = p;
+    }
+    if (s->has("yaw_deg")) {
+      double yaw = 0.0;
+      s->readDegrees("yaw_deg", yaw);
+      env.start_yaw_rad = yaw;
+    }
+  }
+  if (auto s = n.optionalChild("success")) {
+    s->rejectUnknownKeys({"x", "y", "z"});
+    if (!s->has("x") || !s->has("y")) {
+      s->fail(s->has("x") ? "y" : "x", "required key is missing (success needs x and y ranges)");
+    }
+    sim::Region r;
+    const auto [x0, x1] = readRange(*s, "x");
+    const auto [y0, y1] = readRange(*s, "y");
+    r.min = Vec2(x0, y0);
+    r.max = Vec2(x1, y1);
+    if (s->has("z")) {
+      const auto [z0, z1] = readRange(*s, "z");
+      r.z_min = z0;
+      r.z_max = z1;
+    }
+    env.success = r;
+  }
+  n.read("success_margin_m", env.success_margin_m);
+  if (!(env.success_margin_m >= 0.0)) {
+    n.fail("success_margin_m", "must be >= 0", std::to_string(env.success_margin_m));
+  }
+  if (n.has("ceiling_height_m")) {
+    double h = 0.0;
+    n.read("ceiling_height_m", h);
+    if (!(h > 0.0)) {
+      n.fail("ceiling_height_m", "must be > 0", std::to_string(h));
+    }
+    env.ceiling_height_m = h;
+  }
+  if (n.has("modes")) {
+    const YamlNode modes = n.child("modes");
+    env.modes.clear();
+    if (modes.isScalar()) {
+      env.modes.push_back(parseModeOrFail(n, "modes", modes.scalar()));
+    } else {
+      for (const auto& e : modes.elements()) {
+        if (!e.isScalar()) {
+          n.fail("modes", "expected a list of ground / aerial");
+        }
+        const MobilityMode m = parseModeOrFail(n, "modes", e.scalar());
+        if (std::find(env.modes.begin(), env.modes.end(), m) == env.modes.end()) {
+          env.modes.push_back(m);
+        }
+      }
+    }
+  }
+  if (n.has("expected")) {
+    const YamlNode e = n.child("expected");
+    if (e.isScalar()) {
+      env.expected.clear();
+      env.expected_default = readStatus(n, "expected");
+    } else {
+      e.rejectUnknownKeys({"ground", "aerial", "default"});
+      if (e.has("default")) {
+        env.expected_default = readStatus(e, "default");
+      }
+      for (const auto mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
+        const std::string key(toString(mode));
+        if (e.has(key)) {
+          env.expected[mode] = readStatus(e, key);
+        }
+      }
+    }
+  }
+  if (n.has("goal")) {
+    const YamlNode g = n.child("goal");
+    if (g.isScalar()) {
+      if (g.scalar() != "wall_following") {
+        n.fail("goal", "expected wall_following or {point: [x, y, z]}", g.scalar());
+      }
+      env.goal_point.reset();
+    } else {
+      g.rejectUnknownKeys({"point"});
+      Vec3 p;
+      if (!g.has("point")) {
+        g.fail("point", "required key is missing");
+      }
+      g.read("point", p);
+      env.goal_point = p;
+    }
+  }
+  n.read("timeout_s", env.timeout_s);
+  if (!(env.timeout_s > 0.0)) {
+    n.fail("timeout_s", "must be > 0", std::to_string(env.timeout_s));
+  }
+  n.read("stuck_time_s", env.stuck_time_s);
+  if (!(env.stuck_time_s >= 0.0)) {
+    n.fail("stuck_time_s", "must be >= 0", std::to_string(env.stuck_time_s));
+  }
+  if (auto l = n.optionalChild("lidar")) {
+    readLidar(*l, env.lidar);
+  }
+  n.read("dust", env.dust);
+  if (auto o = n.optionalChild("odometry")) {
+    readOdometry(*o, env.odometry);
+  }
+  if (auto p = n.optionalChild("planner")) {
+    LocalPlannerConfig c{env.planner.local_planner, env.planner.planner};
+    c = loadLocalPlannerConfig(*p, c);
+    env.planner.local_planner = c.local_planner;
+    env.planner.planner = c.planner;
+  }
+  if (auto v = n.optionalChild("vehicle")) {
+    readVehicle(*v, env.vehicle);
+  }
+}
+
+namespace {
+
+struct Loader {
+  scenario::Suite& suite;
+  std::vector<std::filesystem::path> stack;
+
+  void loadFile(const std::filesystem::path& path, const ScenarioEnvironment& parent_defaults,
+                const YamlNode* included_from, std::string_view include_key) {
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+    if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+      std::string chain;
+      for (const auto& p : stack) {
+        chain += p.filename().string() + " -> ";
+      }
+      chain += canonical.filename().string();
+      included_from->fail(include_key, "include cycle: " + chain, path.string());
+    }
+    if (included_from != nullptr && !std::filesystem::exists(path)) {
+      included_from->fail(include_key, "included file not found: " + path.string(), path.string());
+    }
+    const YamlNode root = YamlNode::loadFile(path);
+    const bool top = stack.empty();
+    stack.push_back(canonical);
+    if (!root.isMap()) {
+      root.fail("", "a scenario file is a mapping with environments, defaults, include");
+    }
+    root.rejectUnknownKeys(
+        {"name", "description", "seed", "sim", "include", "defaults", "environments"});
+    for (const std::string_view key : {"seed", "sim"}) {
+      if (!top && root.has(key)) {
+        root.fail(key, "only allowed in the top-level scenario file");
+      }
+    }
+    const std::filesystem::path dir = path.parent_path();
+    if (top) {
+      suite.name = path.stem().string();
+      root.read("name", suite.name);
+      root.read("seed", suite.seed);
+      if (auto s = root.optionalChild("sim")) {
+        s->rejectUnknownKeys({"dt_s", "trajectory_sample_s", "clearance_sensor_range_m"});
+        s->read("dt_s", suite.sim.dt_s);
+        s->read("trajectory_sample_s", suite.sim.trajectory_sample_s);
+        s->read("clearance_sensor_range_m", suite.sim.clearance_sensor_range_m);
+        s->validate(suite.sim);
+      }
+    }
+    ScenarioEnvironment defaults = parent_defaults;
+    if (auto d = root.optionalChild("defaults")) {
+      readEnvironmentOptions(*d, defaults, false, dir);
+    }
+    if (auto envs = root.optionalChild("environments")) {
+      for (const auto& e : envs->elements()) {
+        ScenarioEnvironment env = defaults;
+        if (!e.isMap() || !e.has("name")) {
+          e.fail(e.isMap() ? "name" : "", "each environment needs a name");
+        }
+        e.read("name", env.name);
+        if (env.name.empty()) {
+          e.fail("name", "must not be empty");
+        }
+        env.origin = root.file() + ":" + std::to_string(e.line());
+        for (const auto& other : suite.environments) {
+          if (other.name == env.name) {
+            e.fail("name", "duplicate environment name (first defined at " + other.origin + ")",
+                   env.name);
+          }
+        }
+        readEnvironmentOptions(e, env, true, dir);
+        suite.environments.push_back(std::move(env));
+      }
+    }
+    if (auto inc = root.optionalChild("include")) {
+      std::vector<std::string> files;
+      if (inc->isScalar()) {
+        files.push_back(inc->scalar());
+      } else {
+        for (const auto& e : inc->elements()) {
+          if (!e.isScalar()) {
+            root.fail("include", "expected a file name or a list of file names");
+          }
+          files.push_back(e.scalar());
+        }
+      }
+      for (const auto& f : files) {
+        const std::filesystem::path p =
+            std::filesystem::path(f).is_absolute() ? std::filesystem::path(f) : dir / f;
+        loadFile(p, defaults, &root, "include");
+      }
+    }
+    stack.pop_back();
+  }
+};
+
+}  // namespace
+
+scenario::Suite loadSuiteFile(const std::filesystem::path& path) {
+  scenario::Suite suite;
+  suite.file = path;
+  Loader loader{suite, {}};
+  loader.loadFile(path, ScenarioEnvironment{}, nullptr, {});
+  if (suite.environments.empty()) {
+    throw ConfigError(path.string() + ":1: environments: the suite lists no environment");
+  }
+  return suite;
+}
+
+}  // namespace burrow::config

@@ -1,0 +1,37 @@
+# The multiple-environment runner of the unit-test simulator (thesis §9.3): scenario structs,
+# the fixed-step loop, results JSON and the HTML/PNG report. No YAML here (burrow::config reads it).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(nlohmann_json REQUIRED)
+
+burrow_add_module(scenario
+  SOURCES src/scenario.cpp src/runner.cpp src/report.cpp
+  PUBLIC_DEPS burrow::planning burrow::sim burrow::vehicle Threads::Threads
+  PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+
+foreach(unit IN ITEMS runner report)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${unit}_test.cpp)
+    burrow_add_test(scenario_${unit}_test SOURCES test/${unit}_test.cpp LIBS burrow::scenario)
+    if(TARGET scenario_${unit}_test)
+      target_compile_definitions(scenario_${unit}_test PRIVATE
+        BURROW_SCENARIO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+    endif()
+  endif()
+endforeach()
+
+# End-to-end checks of `burrow sim` exit codes on small scenario files.
+if(BURROW_BUILD_APPS AND BURROW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
+  set(_data ${CMAKE_CURRENT_SOURCE_DIR}/test/data)
+  foreach(case IN ITEMS "ok.yaml:0" "unmet.yaml:1" "bad_key.yaml:2" "bad_yaml.yaml:2" "missing_mesh.yaml:2"
+                        "empty_mesh.yaml:2" "nan_pose.yaml:2" "include_cycle.yaml:2")
+    string(REPLACE ":" ";" _parts ${case})
+    list(GET _parts 0 _file)
+    list(GET _parts 1 _code)
+    string(REPLACE ".yaml" "" _name ${_file})
+    add_test(NAME scenario_cli_${_name}
+      COMMAND ${CMAKE_COMMAND} -DBURROW=$<TARGET_FILE:burrow> -DSCENARIO=${_data}/${_file}
+              -DEXPECTED=${_code} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${_name}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_test.cmake)
+    set_tests_properties(scenario_cli_${_name} PROPERTIES TIMEOUT 300 LABELS scenario_cli)
+  endforeach()
+endif()

@@ -1,0 +1,125 @@
+#pragma once
+/// @file
+/// The fixed-step runner of the unit-test simulator (thesis §9.2, §9.3). Each run owns its world,
+/// sensors, vehicle, odometry and local planner; the clock is simulated (never wall time), so a
+/// run is a deterministic function of its PreparedRun.
+///
+/// One step of `dt_s` (100 Hz by default):
+///  1. odometry: OdometrySimulator::measure(truth) -> LocalPlanner::onState (in the gravity-aligned
+///     body planning frame an IMU-only state bridges odometry dropouts: held position, gyro yaw);
+///  2. every 1 / lidar.rate_hz: a LIDAR scan from the true pose, clearances (wheel sonars, top
+///     ray) -> LocalPlanner::onCloud; the target is mapped from the odometry to the world frame;
+///  3. KinematicVehicle::step, energy, distance;
+///  4. events in this order: collided, successful, stuck, timeout.
+/// Collision volume: aerial mode, a sphere of body.radius_m about the body origin
+/// (World::distanceToSurface); ground mode, the vertical cylinder of body.radius_m and
+/// +-body.half_height_m about the body origin probed by horizontal ray fans (the floor under the
+/// wheels is not a collision). The ceiling height also bounds the body from above.
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "burrow/scenario/scenario.hpp"
+
+namespace burrow::scenario {
+
+/// One recorded point of the trajectory (world frame).
+struct TrajectorySample {
+  double t{0.0};                ///< simulated time [s]
+  Vec3 position{Vec3::Zero()};  ///< true body origin [m]
+  double yaw{0.0};              ///< [rad]
+  MobilityMode mode{MobilityMode::Ground};
+  PlannerStatus planner{PlannerStatus::Waiting};
+};
+
+/// Outcome of one run. Times are simulated except wall_time_s and real_time_factor.
+struct RunResult {
+  std::string id;  ///< "<name>/<mode>"
+  std::string name;
+  MobilityMode mode{MobilityMode::Ground};
+  std::string planner;  ///< planner kind
+  Status status{Status::Incomplete};
+  Status expected{Status::Successful};
+  double event_time_s{0.0};  ///< simulated time of the terminal event [s]
+  double sim_time_s{0.0};    ///< simulated time run [s]
+  double wall_time_s{0.0};   ///< [s] (not deterministic)
+  double distance_m{0.0};    ///< path length of the body origin [m]
+  double energy_j{0.0};      ///< electrical energy [J]
+  double aerial_time_s{0.0};
+  /// Smallest gap between the collision volume and the environment over the run [m] (<= 0 at a
+  /// collision); infinity before the first step.
+  double min_clearance_m{0.0};
+  double real_time_factor{0.0};  ///< sim_time_s / wall_time_s (not deterministic)
+  /// CPU time of the thread that ran it [s] (not deterministic); sim_time_s / cpu_time_s is the
+  /// real-time factor on one uncontended core.
+  double cpu_time_s{0.0};
+  std::uint64_t planner_cycles{0};
+  std::uint64_t stuck_cycles{0};
+  std::uint64_t waiting_cycles{0};
+  std::string reason;                  ///< what ended the run, in words
+  std::optional<Vec3> event_position;  ///< where it collided / got stuck / timed out [m]
+  std::vector<TrajectorySample> trajectory;
+  std::shared_ptr<const sim::Environment> environment;  ///< for the report
+
+  /// status == expected.
+  [[nodiscard]] bool met() const { return status == expected; }
+};
+
+/// A single environment run, stepped explicitly (tests) or by run(). Not thread safe; distinct
+/// instances are independent and may run on different threads.
+class EnvironmentRun {
+ public:
+  /// Builds the world (Embree BVH), sensors, vehicle, odometry and planner, and places the vehicle
+  /// at the start. status() is InProgress afterwards.
+  /// @throws ConfigError for invalid parameters of any component.
+  EnvironmentRun(const PreparedRun& run, const SimOptions& options);
+  ~EnvironmentRun();
+  EnvironmentRun(const EnvironmentRun&) = delete;
+  EnvironmentRun& operator=(const EnvironmentRun&) = delete;
+
+  /// Advances one step of options.dt_s unless a terminal status was reached. @return the status.
+  Status step();
+  /// Steps until a terminal status. @return the result (wall time and real-time factor filled in).
+  const RunResult& run();
+
+  [[nodiscard]] Status status() const;
+  [[nodiscard]] double time() const;         ///< simulated time [s]
+  [[nodiscard]] const State& truth() const;  ///< true vehicle state, world frame
+  [[nodiscard]] const RunResult& result() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs one prepared run to completion (NotTesting when its environment is disabled).
+RunResult runOne(const PreparedRun& run, const SimOptions& options);
+
+/// Options of runSuite.
+struct RunSuiteOptions {
+  unsigned jobs{0};  ///< worker threads; 0: std::thread::hardware_concurrency()
+  /// Called (serialised, from the worker threads) after each run finishes, with the finished
+  /// count and the total.
+  std::function<void(const RunResult&, std::size_t done, std::size_t total)> on_finished;
+};
+
+/// Results of a suite, in the order of the prepared runs.
+struct SuiteResult {
+  std::vector<RunResult> runs;
+  double wall_time_s{0.0};
+  unsigned jobs{1};
+  /// True when every run met its expected status.
+  [[nodiscard]] bool allMet() const;
+};
+
+/// Runs every prepared run on `jobs` threads. Each run is independent, so the results do not
+/// depend on the number of threads. An exception inside a run marks it Incomplete with the
+/// message as reason.
+SuiteResult runSuite(const std::vector<PreparedRun>& runs, const SimOptions& options,
+                     const RunSuiteOptions& suite_options = {});
+
+}  // namespace burrow::scenario

@@ -1,0 +1,184 @@
+#pragma once
+/// @file
+/// Typed description of a simulation suite: the multiple-environment unit-test runner of the
+/// thesis (§9.3). A Suite lists ScenarioEnvironments; each is run once per mobility mode. The YAML
+/// schema that fills these structs lives in burrow::config (scenario_config.hpp) and is documented
+/// in docs/scenarios.md. Nothing here reads files except prepareRuns(), which loads meshes.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "burrow/core/modes.hpp"
+#include "burrow/core/types.hpp"
+#include "burrow/planning/local_planner.hpp"
+#include "burrow/planning/planner_factory.hpp"
+#include "burrow/sim/environments.hpp"
+#include "burrow/sim/sensors.hpp"
+#include "burrow/vehicle/body.hpp"
+#include "burrow/vehicle/energy.hpp"
+#include "burrow/vehicle/kinematic_vehicle.hpp"
+#include "burrow/vehicle/odometry.hpp"
+
+namespace burrow::scenario {
+
+/// Status of one environment run, exactly the list of thesis §9.3.2 "Environment Management".
+/// - NotTesting: disabled in the scenario file (`enabled: false`), never run.
+/// - Incomplete: selected but not run (yet), or aborted by an internal error.
+/// - InProgress: running; no terminal event so far.
+/// - Stuck: the planner reported Stuck (for longer than `stuck_time_s`).
+/// - Collided: the vehicle's collision volume touched the environment.
+/// - Successful: the body origin entered the success region.
+/// - Timeout: `timeout_s` of simulated time passed without another event.
+enum class Status : std::uint8_t {
+  NotTesting,
+  Incomplete,
+  InProgress,
+  Stuck,
+  Collided,
+  Successful,
+  Timeout
+};
+
+/// "not testing", "incomplete", "in progress", "stuck", "collided", "successful", "timeout".
+std::string_view toString(Status status);
+/// Parses the names of toString(); underscores may replace the spaces ("not_testing").
+std::optional<Status> parseStatus(std::string_view text);
+/// True for Stuck, Collided, Successful and Timeout.
+bool isTerminal(Status status);
+
+/// Parameters of one of the procedural generators of burrow::sim.
+using GeneratorParams =
+    std::variant<sim::CorridorParams, sim::CornerParams, sim::CurveParams, sim::SinusoidMazeParams,
+                 sim::VerticalSinusoidParams, sim::JunctionParams, sim::MultiPathParams,
+                 sim::RoughTunnelParams, sim::DustyTunnelParams, sim::BarrierTunnelParams>;
+
+/// Generator type names ("corridor", "corner", "curve", "sinusoid_maze", "vertical_sinusoid",
+/// "junction", "multi_path", "rough_tunnel", "dusty_tunnel", "barrier_tunnel").
+std::vector<std::string> generatorTypeNames();
+/// Default parameters of the generator called `type`; nullopt for an unknown name.
+std::optional<GeneratorParams> defaultGeneratorParams(std::string_view type);
+/// Type name of `params` (one of generatorTypeNames()).
+std::string_view generatorTypeName(const GeneratorParams& params);
+/// Runs the generator. @throws ConfigError when the parameters are invalid.
+sim::Environment generate(const GeneratorParams& params);
+
+/// A mesh file placed in the world: v_world = pose * (scale * v_file).
+struct MeshSource {
+  std::filesystem::path path;               ///< absolute, or relative to the working directory
+  double scale{1.0};                        ///< uniform scale (> 0)
+  Transform3 pose{Transform3::Identity()};  ///< T_world_file
+};
+
+/// Where the geometry of an environment comes from: exactly one of the three.
+struct EnvironmentSource {
+  enum class Kind : std::uint8_t { Builtin, Generator, Meshes };
+  Kind kind{Kind::Builtin};
+  std::string builtin;                       ///< Builtin: a name of sim::builtinEnvironmentNames()
+  std::optional<GeneratorParams> generator;  ///< Generator: type and parameters
+  std::vector<MeshSource> meshes;            ///< Meshes: one or more files, merged
+};
+
+/// The local planner configuration of a run (the same content as config::LocalPlannerConfig).
+struct PlannerSetup {
+  LocalPlannerParams local_planner{};
+  PlannerConfig planner{};
+};
+
+/// The simulated vehicle.
+struct VehicleSetup {
+  /// Collision volume and wheels. The 0.25 m radius fits the 0.8 m corridor.
+  sim::VehicleBody body{.radius_m = 0.25};
+  sim::KinematicParams kinematics{};
+  sim::EnergyParams energy{};
+  /// Margin of the wheel crop boxes handed to the cloud filter when the planner's cloud section
+  /// lists none [m].
+  double wheel_crop_margin_m{0.05};
+};
+
+/// One environment of a suite, run once per mode in `modes`.
+struct ScenarioEnvironment {
+  std::string name;    ///< unique in the suite
+  std::string origin;  ///< "<file>:<line>" of its definition, for messages
+  bool enabled{true};  ///< false: reported "not testing"
+  EnvironmentSource source;
+  std::optional<std::uint64_t> seed;  ///< generator seed; empty: derived from the suite seed
+
+  /// @name Overrides of what the environment itself defines (world frame [m], [rad]).
+  ///@{
+  std::optional<Vec3> start_position;  ///< body origin; z only matters in aerial mode
+  std::optional<double> start_yaw_rad;
+  std::optional<sim::Region> success;
+  std::optional<double> ceiling_height_m;  ///< floor (z = 0) to ceiling; also a collision bound
+  /// Grows the success region by this much on every side in x-y, clipped to the mesh bounds [m]
+  /// (>= 0). The built-in regions start 2 m before a closed end, which is where a planner with a
+  /// 2 m horizon stops; a margin makes "reached the end of the passage" reachable.
+  double success_margin_m{0.0};
+  ///@}
+
+  /// Modes to run; empty: ground and aerial, or aerial alone when the environment requires flight.
+  std::vector<MobilityMode> modes;
+  /// Expected status per mode; a mode not listed expects `expected_default`.
+  std::map<MobilityMode, Status> expected;
+  Status expected_default{Status::Successful};
+
+  /// Goal in the world frame (= the odometry frame at the start); empty: wall following.
+  std::optional<Vec3> goal_point;
+  double timeout_s{60.0};    ///< simulated time [s] (> 0)
+  double stuck_time_s{0.0};  ///< Stuck when the planner reports stuck for longer than this [s]
+
+  sim::LidarParams lidar{};             ///< VLP-16 by default (28,800 rays, 10 Hz)
+  bool dust{true};                      ///< false: the environment's dust volumes are removed
+  sim::OdometryNoiseParams odometry{};  ///< noise, drift, dropouts, jumps (its seed is derived)
+  PlannerSetup planner{};
+  VehicleSetup vehicle{};
+
+  /// Expected status in `mode`.
+  [[nodiscard]] Status expectedIn(MobilityMode mode) const;
+};
+
+/// Options of the fixed-step simulation loop.
+struct SimOptions {
+  double dt_s{0.01};  ///< kinematics step [s] (100 Hz); the clock never reads wall time
+  double trajectory_sample_s{0.1};        ///< trajectory recorded for the report every this [s]
+  double clearance_sensor_range_m{10.0};  ///< range of the sonars / top ray [m]
+  /// @throws ConfigError naming the bad field.
+  void validate() const;
+};
+
+/// A suite: environments in order, with the seed every random stream derives from.
+struct Suite {
+  std::string name;
+  std::filesystem::path file;  ///< the top-level scenario file
+  std::uint64_t seed{1};
+  SimOptions sim{};
+  std::vector<ScenarioEnvironment> environments;
+};
+
+/// 64-bit seed of a stream named `name` in a suite seeded with `suite_seed` (splitmix64 of FNV-1a),
+/// independent of the order and number of environments.
+std::uint64_t deriveSeed(std::uint64_t suite_seed, std::string_view name);
+
+/// One (environment, mode) pair ready to run.
+struct PreparedRun {
+  std::string id;                            ///< "<name>/<mode>"
+  const ScenarioEnvironment* spec{nullptr};  ///< points into the Suite, which must outlive this
+  std::shared_ptr<const sim::Environment> environment;  ///< geometry with the overrides applied
+  MobilityMode mode{MobilityMode::Ground};
+  Status expected{Status::Successful};
+  std::uint64_t seed{0};  ///< seed of the run's random streams
+};
+
+/// Builds (generates or loads) every environment and expands the modes.
+/// @throws ConfigError "<file>:<line>: environments[<name>]: ..." for a missing, unreadable or
+///         empty mesh, an unknown built-in name, invalid generator parameters or a non-finite
+///         override.
+std::vector<PreparedRun> prepareRuns(const Suite& suite);
+
+}  // namespace burrow::scenario

@@ -1,0 +1,412 @@
+#include "burrow/scenario/runner.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include "burrow/core/angles.hpp"
+#include "burrow/core/error.hpp"
+#include "burrow/sim/world.hpp"
+
+namespace burrow::scenario {
+namespace {
+
+constexpr int kFanRays = 48;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Maps a target computed in the odometry frame into the world frame the vehicle model reads.
+PositionTarget toWorld(const PositionTarget& t, const Transform3& T_world_odom, double yaw_offset) {
+  PositionTarget w = t;
+  const double dz = T_world_odom.translation().z();
+  if (t.xy_frame == Frame::Odometry) {
+    const Vec3 p = T_world_odom * t.position;
+    w.position.x() = p.x();
+    w.position.y() = p.y();
+    const Vec3 v = T_world_odom.linear() * t.velocity;
+    w.velocity.x() = v.x();
+    w.velocity.y() = v.y();
+    w.yaw = wrapAngle(t.yaw - yaw_offset);
+  }
+  if (t.z_frame == ZFrame::Odometry && t.z_control == ControlMode::Position) {
+    w.position.z() = t.position.z() + dz;
+  }
+  return w;
+}
+
+/// The hold target: zero velocity in the body frame.
+PositionTarget holdTarget(MobilityMode mode) {
+  PositionTarget t;
+  t.mobility_mode = mode;
+  t.xy_control = ControlMode::Velocity;
+  t.z_control = ControlMode::Velocity;
+  t.xy_frame = Frame::GravityAlignedBody;
+  return t;
+}
+
+}  // namespace
+
+struct EnvironmentRun::Impl {
+  Impl(const PreparedRun& r, const SimOptions& o)
+      : run(r),
+        options((o.validate(), o)),
+        spec(*r.spec),
+        env(*r.environment),
+        world(env.mesh),
+        lidar(spec.lidar),
+        vehicle(spec.vehicle.kinematics),
+        odometry(odometryParams(spec, r.seed)),
+        energy(spec.vehicle.energy),
+        rng(r.seed) {
+    spec.vehicle.body.validate("vehicle.body");
+    PlannerSetup setup = spec.planner;
+    if (setup.local_planner.cloud.crop_boxes_body.empty()) {
+      for (const auto& [lo, hi] :
+           spec.vehicle.body.wheelCropBoxes(spec.vehicle.wheel_crop_margin_m)) {
+        setup.local_planner.cloud.crop_boxes_body.push_back(Box{lo, hi});
+      }
+    }
+    T_body_sensor = setup.local_planner.cloud.T_body_sensor;
+    planner = std::make_unique<LocalPlanner>(setup.local_planner, makePlanner(setup.planner));
+    planner->setMobilityMode(r.mode);
+    planner->setGoal(spec.goal_point ? Goal::inOdometry(*spec.goal_point) : Goal::wallFollowing());
+
+    dt = options.dt_s;
+    steps_per_scan = std::max<std::uint64_t>(
+        1, static_cast<std::uint64_t>(std::llround(1.0 / (spec.lidar.rate_hz * dt))));
+    odometry_period = 1.0 / spec.odometry.rate_hz;
+    for (int i = 0; i < kFanRays; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / kFanRays;
+      fan_dirs.emplace_back(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)), 0.0F);
+    }
+    fan_ranges.resize(fan_dirs.size());
+
+    State start;
+    start.position = env.start_position;
+    start.yaw = env.start_yaw_rad;
+    ground_z = sim::groundHeight(env, world, start.position.head<2>()).value_or(0.0);
+    if (r.mode == MobilityMode::Ground) {
+      start.position.z() = ground_z + spec.vehicle.kinematics.wheel_radius_m;
+    } else if (!spec.start_position) {
+      start.position.z() = ground_z + 0.5 * (env.ceiling_height_m - ground_z);
+    }
+    vehicle.reset(start, r.mode);
+    target = holdTarget(r.mode);
+
+    result.id = r.id;
+    result.name = spec.name;
+    result.mode = r.mode;
+    result.planner = setup.planner.kind;
+    result.expected = r.expected;
+    result.status = Status::InProgress;
+    result.min_clearance_m = kInf;
+    result.environment = r.environment;
+    sample(true);
+  }
+
+  static sim::OdometryNoiseParams odometryParams(const ScenarioEnvironment& spec,
+                                                 std::uint64_t seed) {
+    sim::OdometryNoiseParams p = spec.odometry;
+    p.seed = deriveSeed(seed, "odometry");
+    return p;
+  }
+
+  [[nodiscard]] double now() const { return static_cast<double>(step_index) * dt; }
+
+  void sample(bool force) {
+    const double t = vehicle.state().stamp;
+    if (!force && t + 1e-9 < next_sample_t) {
+      return;
+    }
+    next_sample_t = t + options.trajectory_sample_s;
+    result.trajectory.push_back({t, vehicle.state().position, vehicle.state().yaw, vehicle.mode(),
+                                 planner->result().status});
+  }
+
+  void feedOdometry() {
+    const State& truth = vehicle.state();
+    if (auto m = odometry.measure(truth)) {
+      planner->onState(*m);
+      last_odom = *m;
+      yaw_estimate = m->yaw;
+      last_fed = m->stamp;
+      return;
+    }
+    // Without localisation the IMU and encoders still give attitude, yaw rate and body velocity:
+    // enough for planning in the gravity-aligned body frame (thesis ch. 7).
+    const bool body_frame = spec.planner.local_planner.planning_frame == Frame::GravityAlignedBody;
+    if (!body_frame || !odometry.localisationLost(truth.stamp) ||
+        truth.stamp - last_fed < odometry_period - 1e-9) {
+      return;
+    }
+    const sim::InertialMeasurement im = odometry.measureInertial(truth);
+    yaw_estimate = wrapAngle(yaw_estimate + im.yaw_rate * (truth.stamp - last_fed));
+    State s;
+    s.stamp = truth.stamp;
+    s.position = last_odom ? last_odom->position : Vec3::Zero();
+    const Mat3 R = makeYawTransform(yaw_estimate, Vec3::Zero()).linear();
+    s.velocity = R * im.velocity_body;
+    s.acceleration = R * im.acceleration_body;
+    s.roll = im.roll;
+    s.pitch = im.pitch;
+    s.yaw = yaw_estimate;
+    s.yaw_rate = im.yaw_rate;
+    planner->onState(s);
+    last_fed = truth.stamp;
+  }
+
+  void planCycle() {
+    const State& truth = vehicle.state();
+    const Transform3 T_world_body = truth.odomFromBody();
+    const auto& body = spec.vehicle.body;
+    const auto sonars = body.sonarPositions();
+    Clearance c;
+    c.bottom_m =
+        sim::sonarBottomClearance(world, T_world_body * sonars[0], T_world_body * sonars[1],
+                                  body.wheel_radius_m, options.clearance_sensor_range_m);
+    c.top_m = sim::topClearance(world, truth.position, options.clearance_sensor_range_m);
+    top_clearance = c.top_m;
+    bottom_clearance = c.bottom_m;
+    planner->setClearance(c);
+    const PointCloud cloud =
+        lidar.scan(world, T_world_body * T_body_sensor, truth.stamp, env.dust, rng);
+    const PlanResult& plan = planner->onCloud(cloud);
+    ++result.planner_cycles;
+    switch (plan.status) {
+      case PlannerStatus::Running:
+        stuck_since.reset();
+        break;
+      case PlannerStatus::Stuck:
+        ++result.stuck_cycles;
+        if (!stuck_since) {
+          stuck_since = truth.stamp;
+          stuck_reason = plan.reason;
+        }
+        break;
+      case PlannerStatus::Waiting:
+        ++result.waiting_cycles;
+        break;
+    }
+    target = toWorld(plan.target, odometry.odomFromWorld().inverse(), odometry.yawOffset());
+    target.mobility_mode = run.mode;
+  }
+
+  /// Gap between the collision volume and the environment [m]; negative when overlapping.
+  double clearanceGap() {
+    const State& s = vehicle.state();
+    const auto& body = spec.vehicle.body;
+    const double r = body.radius_m;
+    double gap = env.ceiling_height_m - (s.position.z() + body.half_height_m);
+    if (vehicle.mode() == MobilityMode::Aerial) {
+      gap = std::min(gap, world.distanceToSurface(s.position, r + 2.0) - r);
+      return gap;
+    }
+    const auto max_range = static_cast<float>(r + 2.0);
+    for (const double dz : {-body.half_height_m, 0.0, body.half_height_m}) {
+      const Vec3f origin = (s.position + Vec3(0.0, 0.0, dz)).cast<float>();
+      world.castRays(origin, fan_dirs, max_range, fan_ranges);
+      for (const float d : fan_ranges) {
+        gap = std::min(gap, static_cast<double>(std::min(d, max_range)) - r);
+      }
+    }
+    return gap;
+  }
+
+  void finish(Status status, std::string reason) {
+    result.status = status;
+    result.event_time_s = vehicle.state().stamp;
+    result.reason = std::move(reason);
+    result.event_position = vehicle.state().position;
+    sample(true);
+  }
+
+  Status step() {
+    if (isTerminal(result.status)) {
+      return result.status;
+    }
+    feedOdometry();
+    if (step_index % steps_per_scan == 0) {
+      planCycle();
+    }
+    const Vec3 p_before = vehicle.state().position;
+    sim::VehicleInputs inputs;
+    if (auto g = sim::groundHeight(env, world, p_before.head<2>())) {
+      ground_z = *g;
+    }
+    inputs.ground_height_m = ground_z;
+    inputs.bottom_clearance_m = bottom_clearance;
+    inputs.top_clearance_m = top_clearance;
+    vehicle.step(target, inputs, dt);
+    ++step_index;
+
+    const State& s = vehicle.state();
+    result.distance_m += (s.position - p_before).norm();
+    energy.add(vehicle.mode(), s.velocity.head<2>().norm(), s.velocity.z(), dt);
+    result.energy_j = energy.joules();
+    result.aerial_time_s = energy.secondsIn(MobilityMode::Aerial);
+    result.sim_time_s = s.stamp;
+
+    const double gap = clearanceGap();
+    result.min_clearance_m = std::min(result.min_clearance_m, gap);
+    if (gap < 0.0) {
+      finish(Status::Collided,
+             "collision volume within " + std::to_string(-gap) + " m of a surface");
+    } else if (env.success.contains(s.position)) {
+      finish(Status::Successful, "reached the success region");
+    } else if (stuck_since && s.stamp - *stuck_since >= spec.stuck_time_s) {
+      finish(Status::Stuck,
+             "planner stuck since t = " + std::to_string(*stuck_since) + " s: " + stuck_reason);
+    } else if (s.stamp >= spec.timeout_s - 1e-9) {
+      finish(Status::Timeout, "no event within " + std::to_string(spec.timeout_s) + " s");
+    } else {
+      sample(false);
+    }
+    return result.status;
+  }
+
+  PreparedRun run;
+  SimOptions options;
+  const ScenarioEnvironment& spec;
+  const sim::Environment& env;
+  sim::World world;
+  sim::Lidar lidar;
+  sim::KinematicVehicle vehicle;
+  sim::OdometrySimulator odometry;
+  sim::EnergyMeter energy;
+  std::unique_ptr<LocalPlanner> planner;
+  std::mt19937_64 rng;
+  Transform3 T_body_sensor{Transform3::Identity()};
+  std::vector<Vec3f> fan_dirs;
+  std::vector<float> fan_ranges;
+  double dt{0.01};
+  double odometry_period{0.02};
+  std::uint64_t steps_per_scan{10};
+  std::uint64_t step_index{0};
+  double ground_z{0.0};
+  std::optional<double> top_clearance;
+  std::optional<double> bottom_clearance;
+  PositionTarget target;
+  std::optional<double> stuck_since;
+  std::string stuck_reason;
+  std::optional<State> last_odom;
+  double yaw_estimate{0.0};
+  double last_fed{-kInf};
+  double next_sample_t{0.0};
+  RunResult result;
+};
+
+EnvironmentRun::EnvironmentRun(const PreparedRun& run, const SimOptions& options) {
+  if (run.spec == nullptr || !run.environment) {
+    throw ConfigError("EnvironmentRun: run '" + run.id + "' has no environment");
+  }
+  try {
+    impl_ = std::make_unique<Impl>(run, options);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(run.spec->origin + ": environments[" + run.spec->name + "]: " + e.what());
+  }
+}
+
+EnvironmentRun::~EnvironmentRun() = default;
+
+Status EnvironmentRun::step() { return impl_->step(); }
+
+namespace {
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+const RunResult& EnvironmentRun::run() {
+  const double c0 = threadCpuSeconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!isTerminal(impl_->step())) {
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  auto& r = impl_->result;
+  r.wall_time_s = std::chrono::duration<double>(t1 - t0).count();
+  r.cpu_time_s = threadCpuSeconds() - c0;
+  r.real_time_factor = r.wall_time_s > 0.0 ? r.sim_time_s / r.wall_time_s : kInf;
+  return r;
+}
+
+Status EnvironmentRun::status() const { return impl_->result.status; }
+double EnvironmentRun::time() const { return impl_->vehicle.state().stamp; }
+const State& EnvironmentRun::truth() const { return impl_->vehicle.state(); }
+const RunResult& EnvironmentRun::result() const { return impl_->result; }
+
+RunResult runOne(const PreparedRun& run, const SimOptions& options) {
+  if (run.spec != nullptr && !run.spec->enabled) {
+    RunResult r;
+    r.id = run.id;
+    r.name = run.spec->name;
+    r.mode = run.mode;
+    r.planner = run.spec->planner.planner.kind;
+    r.status = Status::NotTesting;
+    r.expected = run.expected;
+    r.reason = "disabled in the scenario";
+    r.environment = run.environment;
+    return r;
+  }
+  EnvironmentRun sim(run, options);
+  return sim.run();
+}
+
+bool SuiteResult::allMet() const {
+  return std::all_of(runs.begin(), runs.end(), [](const RunResult& r) { return r.met(); });
+}
+
+SuiteResult runSuite(const std::vector<PreparedRun>& runs, const SimOptions& options,
+                     const RunSuiteOptions& suite_options) {
+  SuiteResult out;
+  out.runs.resize(runs.size());
+  unsigned jobs =
+      suite_options.jobs != 0 ? suite_options.jobs : std::thread::hardware_concurrency();
+  jobs = std::clamp<unsigned>(jobs, 1, std::max<unsigned>(1, static_cast<unsigned>(runs.size())));
+  out.jobs = jobs;
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex mutex;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < runs.size(); i = next++) {
+      RunResult r;
+      try {
+        r = runOne(runs[i], options);
+      } catch (const std::exception& e) {
+        r.id = runs[i].id;
+        r.name = runs[i].spec != nullptr ? runs[i].spec->name : runs[i].id;
+        r.mode = runs[i].mode;
+        r.expected = runs[i].expected;
+        r.status = Status::Incomplete;
+        r.reason = e.what();
+        r.environment = runs[i].environment;
+      }
+      std::lock_guard lock(mutex);
+      out.runs[i] = std::move(r);
+      ++done;
+      if (suite_options.on_finished) {
+        suite_options.on_finished(out.runs[i], done, runs.size());
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned j = 1; j < jobs; ++j) {
+    threads.emplace_back(worker);
+  }
+  worker();
+  for (auto& t : threads) {
+    t.join();
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace burrow::scenario

@@ -1,0 +1,21 @@
+# Runs `burrow sim SCENARIO --out OUT` and checks the exit code (and, for 0/1, the outputs).
+execute_process(COMMAND ${BURROW} sim ${SCENARIO} --out ${OUT} --jobs 2
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+message("${err}")
+if(NOT rc EQUAL EXPECTED)
+  message(FATAL_ERROR "burrow sim ${SCENARIO}: exit code ${rc}, expected ${EXPECTED}")
+endif()
+if(EXPECTED EQUAL 2)
+  # A bad input names the file and a line: "<file>:<line>: ...".
+  get_filename_component(name ${SCENARIO} NAME)
+  if(NOT err MATCHES "${name}:[0-9]+:" AND NOT err MATCHES "\\.(obj|stl|ply|yaml)")
+    message(FATAL_ERROR "error message does not name the file and line: ${err}")
+  endif()
+else()
+  foreach(f results.json index.html)
+    if(NOT EXISTS ${OUT}/${f})
+      message(FATAL_ERROR "${OUT}/${f} was not written")
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,3 @@
+name: bad
+environments:
+  - name: [unclosed

@@ -1,0 +1,3 @@
+include: include_cycle_b.yaml
+environments:
+  - name: corridor_2

@@ -1,0 +1,189 @@
+// Each status of thesis §9.3.2 from a tiny purpose-built environment, and determinism.
+
+#include "burrow/scenario/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "burrow/scenario/report.hpp"
+
+namespace burrow::scenario {
+namespace {
+
+/// A small, fast environment: a generated corridor, a coarse LIDAR, a short timeout.
+ScenarioEnvironment tinyCorridor(const std::string& name, double width = 2.0, double length = 6.0) {
+  ScenarioEnvironment e;
+  e.name = name;
+  e.origin = "runner_test";
+  e.source.kind = EnvironmentSource::Kind::Generator;
+  sim::CorridorParams p;
+  p.width_m = width;
+  p.length_m = length;
+  e.source.generator = p;
+  e.timeout_s = 10.0;
+  e.success_margin_m = 1.0;
+  e.lidar.azimuth_steps = 360;
+  return e;
+}
+
+Suite suiteOf(std::vector<ScenarioEnvironment> envs, std::uint64_t seed = 3) {
+  Suite s;
+  s.name = "runner_test";
+  s.seed = seed;
+  s.environments = std::move(envs);
+  return s;
+}
+
+RunResult runSingle(const ScenarioEnvironment& env, MobilityMode mode = MobilityMode::Ground) {
+  Suite s = suiteOf({env});
+  s.environments[0].modes = {mode};
+  const auto runs = prepareRuns(s);
+  EXPECT_EQ(runs.size(), 1U);
+  return runOne(runs.at(0), s.sim);
+}
+
+TEST(Runner, ShortCorridorIsSuccessfulInBothModes) {
+  for (const MobilityMode mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
+    const RunResult r = runSingle(tinyCorridor("ok"), mode);
+    EXPECT_EQ(r.status, Status::Successful) << toString(mode) << ": " << r.reason;
+    EXPECT_GT(r.distance_m, 2.0);
+    EXPECT_GT(r.energy_j, 0.0);
+    EXPECT_GT(r.min_clearance_m, 0.0);
+    EXPECT_LE(r.event_time_s, 10.0);
+    EXPECT_TRUE(r.met());
+  }
+}
+
+TEST(Runner, AerialCostsMoreEnergyThanRolling) {
+  const RunResult ground = runSingle(tinyCorridor("e"), MobilityMode::Ground);
+  const RunResult aerial = runSingle(tinyCorridor("e"), MobilityMode::Aerial);
+  ASSERT_EQ(ground.status, Status::Successful);
+  ASSERT_EQ(aerial.status, Status::Successful);
+  EXPECT_GT(aerial.energy_j, 3.0 * ground.energy_j);
+}
+
+TEST(Runner, StartTouchingAWallCollides) {
+  ScenarioEnvironment e = tinyCorridor("collide");
+  e.start_position = Vec3(1.0, 0.85, 0.6);  // 0.15 m from the wall at y = 1, radius 0.25
+  const RunResult r = runSingle(e);
+  EXPECT_EQ(r.status, Status::Collided) << r.reason;
+  EXPECT_LT(r.min_clearance_m, 0.0);
+  ASSERT_TRUE(r.event_position.has_value());
+  EXPECT_LT(r.event_time_s, 0.1);
+}
+
+TEST(Runner, DeadEndIsStuck) {
+  // A 0.8 m wide dead end: no primitive is free in front of the end wall.
+  ScenarioEnvironment e = tinyCorridor("stuck", 0.8, 4.0);
+  e.success = sim::Region{Vec2(50.0, -1.0), Vec2(51.0, 1.0), std::nullopt, std::nullopt};
+  e.success_margin_m = 0.0;
+  const RunResult r = runSingle(e);
+  EXPECT_EQ(r.status, Status::Stuck) << r.reason;
+  EXPECT_GT(r.stuck_cycles, 0U);
+}
+
+TEST(Runner, StuckTimeDelaysTheStuckStatus) {
+  ScenarioEnvironment e = tinyCorridor("stuck", 0.8, 4.0);
+  e.success = sim::Region{Vec2(50.0, -1.0), Vec2(51.0, 1.0), std::nullopt, std::nullopt};
+  e.success_margin_m = 0.0;
+  const RunResult immediate = runSingle(e);
+  e.stuck_time_s = 1.0;
+  const RunResult delayed = runSingle(e);
+  ASSERT_EQ(immediate.status, Status::Stuck);
+  if (delayed.status == Status::Stuck) {
+    EXPECT_GE(delayed.event_time_s, immediate.event_time_s + 1.0 - 1e-9);
+  }
+}
+
+TEST(Runner, NoEventBeforeTheTimeoutIsTimeout) {
+  ScenarioEnvironment e = tinyCorridor("timeout", 4.0, 20.0);
+  e.timeout_s = 1.5;
+  const RunResult r = runSingle(e);
+  EXPECT_EQ(r.status, Status::Timeout) << r.reason;
+  EXPECT_NEAR(r.event_time_s, 1.5, 1e-6);
+}
+
+TEST(Runner, InProgressWhileStepping) {
+  Suite s = suiteOf({tinyCorridor("steps")});
+  s.environments[0].modes = {MobilityMode::Ground};
+  const auto runs = prepareRuns(s);
+  EnvironmentRun run(runs.at(0), s.sim);
+  EXPECT_EQ(run.status(), Status::InProgress);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(run.step(), Status::InProgress);
+  }
+  EXPECT_NEAR(run.time(), 0.2, 1e-9);
+  EXPECT_GT(run.truth().position.x(), 1.0);
+}
+
+TEST(Runner, DisabledIsNotTestingAndABrokenRunIsIncomplete) {
+  ScenarioEnvironment off = tinyCorridor("off");
+  off.enabled = false;
+  ScenarioEnvironment broken = tinyCorridor("broken");
+  broken.planner.planner.kind = "no_such_planner";
+  broken.modes = {MobilityMode::Ground};
+  Suite s = suiteOf({off, broken});
+  const auto runs = prepareRuns(s);
+  ASSERT_EQ(runs.size(), 2U);
+  const SuiteResult result = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}});
+  EXPECT_EQ(result.runs[0].status, Status::NotTesting);
+  EXPECT_TRUE(result.runs[0].met());
+  EXPECT_EQ(result.runs[1].status, Status::Incomplete);
+  EXPECT_FALSE(result.runs[1].reason.empty());
+  EXPECT_FALSE(result.allMet());
+}
+
+TEST(Runner, ModesDefaultToAerialOnlyWhenFlightIsRequired) {
+  ScenarioEnvironment e;
+  e.name = "barrier";
+  e.source.kind = EnvironmentSource::Kind::Generator;
+  e.source.generator = sim::BarrierTunnelParams{};
+  const auto runs = prepareRuns(suiteOf({e, tinyCorridor("both")}));
+  ASSERT_EQ(runs.size(), 3U);
+  EXPECT_EQ(runs[0].id, "barrier/aerial");
+  EXPECT_EQ(runs[1].id, "both/ground");
+  EXPECT_EQ(runs[2].id, "both/aerial");
+}
+
+TEST(Runner, DeterministicGivenTheSeedAndIndependentOfThreads) {
+  ScenarioEnvironment noisy = tinyCorridor("noisy");
+  noisy.lidar.range_noise_std_m = 0.03;
+  noisy.odometry.position_noise_std_m = 0.02;
+  noisy.odometry.drift_mps = 0.02;
+  const Suite s = suiteOf({noisy, tinyCorridor("plain")});
+  const auto runs = prepareRuns(s);
+  const SuiteResult a = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}});
+  const SuiteResult b = runSuite(runs, s.sim, {.jobs = 2, .on_finished = {}});
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].status, b.runs[i].status);
+    EXPECT_EQ(a.runs[i].event_time_s, b.runs[i].event_time_s);
+    EXPECT_EQ(a.runs[i].distance_m, b.runs[i].distance_m);
+    EXPECT_EQ(a.runs[i].energy_j, b.runs[i].energy_j);
+    EXPECT_EQ(a.runs[i].min_clearance_m, b.runs[i].min_clearance_m);
+    ASSERT_EQ(a.runs[i].trajectory.size(), b.runs[i].trajectory.size());
+    EXPECT_EQ(a.runs[i].trajectory.back().position, b.runs[i].trajectory.back().position);
+  }
+}
+
+TEST(Runner, SeedsDependOnNamesNotOrder) {
+  EXPECT_EQ(deriveSeed(1, "a/ground"), deriveSeed(1, "a/ground"));
+  EXPECT_NE(deriveSeed(1, "a/ground"), deriveSeed(1, "a/aerial"));
+  EXPECT_NE(deriveSeed(1, "a/ground"), deriveSeed(2, "a/ground"));
+  Suite s = suiteOf({tinyCorridor("a")}, 1);
+  const auto r1 = prepareRuns(s);
+  s.seed = 2;
+  const auto r2 = prepareRuns(s);
+  EXPECT_NE(r1.at(0).seed, r2.at(0).seed);
+}
+
+TEST(Status, NamesRoundTrip) {
+  for (int i = 0; i <= static_cast<int>(Status::Timeout); ++i) {
+    const auto s = static_cast<Status>(i);
+    EXPECT_EQ(parseStatus(toString(s)), s);
+  }
+  EXPECT_EQ(parseStatus("not_testing"), Status::NotTesting);
+  EXPECT_EQ(parseStatus("bogus"), std::nullopt);
+}
+
+}  // namespace
+}  // namespace burrow::scenario
