@@ -113,7 +113,8 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
       cost->read("goal_weight", c.motion_primitives.cost.goal_weight);
     }
     if (auto t = mp->optionalChild("target")) {
-      t->rejectUnknownKeys({"control", "lookahead_s"});
+      t->rejectUnknownKeys({"control", "lookahead_s", "position_lookahead_s"});
+      t->read("position_lookahead_s", c.motion_primitives.target.position_lookahead_s);
       t->readEnum("control", c.motion_primitives.target.odometry_control, parseControlMode, "position, velocity");
       t->read("lookahead_s", c.motion_primitives.target.lookahead_s);
     }

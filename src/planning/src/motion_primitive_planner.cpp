@@ -49,6 +49,8 @@ void CostParams::validate() const {
 void TargetParams::validate() const {
   require(std::isfinite(lookahead_s) && lookahead_s > 0.0, "target.lookahead_s", lookahead_s,
           "must be > 0");
+  require(std::isfinite(position_lookahead_s), "target.position_lookahead_s", position_lookahead_s,
+          "must be finite");
 }
 
 MotionPrimitivePlannerParams MotionPrimitivePlannerParams::defaults() {
@@ -181,7 +183,8 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     t.yaw = heading;
     t.yaw_rate = std::clamp(dyaw / tl, -max_yaw_rate, max_yaw_rate);
     t.velocity = v_look;
-    t.position = prim.endpoint;
+    const double tp = params_.target.position_lookahead_s;
+    t.position = tp > 0.0 ? prim.trajectory.position(std::min(tp, prim.trajectory.duration)) : prim.endpoint;
     t.z_frame = ZFrame::Odometry;
     if (body) {
       t.xy_frame = Frame::GravityAlignedBody;

@@ -30,7 +30,8 @@ TEST(LocalPlanner, OpenTunnelGoesForward) {
   ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
   EXPECT_EQ(lp.processedCloud().status, CloudStatus::Usable);
   EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);
-  EXPECT_GT(r.target.position.x(), 1.5);
+  EXPECT_GT(r.target.position.x(), 1.5);  // the endpoint of the primitive
+  EXPECT_NEAR(r.target.position.y(), 0.0, 0.05);
   EXPECT_EQ(r.target.xy_control, ControlMode::Position);
   EXPECT_EQ(r.evaluations[*r.selected].classification, PrimitiveClass::Free);
 }

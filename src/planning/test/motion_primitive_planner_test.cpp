@@ -136,7 +136,7 @@ TEST(MotionPrimitivePlanner, AerialModeClimbsOverALowBarrier) {
   const auto& prim = r.primitives.primitives[*r.selected];
   EXPECT_GT(prim.elevation_rad, 0.1);  // climbs over
   EXPECT_NEAR(prim.azimuth_rad, 0.0, 0.15);
-  EXPECT_GT(r.target.position.z(), 0.5);
+  EXPECT_GT(r.target.position.z(), 0.5);  // the endpoint, above the barrier
   // Rolling, the same scene offers no way forward over the barrier.
   auto ground = planOn(pts, stateAt(0.0, 0.0, 0.0, 0.0), MobilityMode::Ground);
   if (ground.status == PlannerStatus::Running) {

@@ -33,6 +33,12 @@ struct TargetParams {
   /// In the gravity-aligned body planning frame the target is always velocity control.
   ControlMode odometry_control{ControlMode::Position};
   double lookahead_s{0.5};    ///< time along the primitive used for the heading / velocity [s]
+  /// Time along the primitive of the commanded position [s]. The thesis's kinematics move
+  /// towards a position target in a straight line over the controller horizon T, so commanding
+  /// the endpoint cuts the chord of a curved primitive; a point one controller horizon ahead
+  /// keeps the vehicle closer to the path that was collision checked. <= 0 commands the endpoint
+  /// (the thesis: the simulator divides the endpoint offset by the planning horizon).
+  double position_lookahead_s{0.0};
   void validate() const;
 };
 
