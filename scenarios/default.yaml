@@ -19,7 +19,12 @@ defaults:
     local_planner:
       planning_frame: odometry
     planner:
-      kind: motion_primitives # MotionPrimitivePlannerParams::defaults()
+      kind: motion_primitives # MotionPrimitivePlannerParams::defaults(), except:
+      motion_primitives:
+        # Prefer primitives within 50 deg of the goal while any of them is out of collision:
+        # under the thesis's rule (cone = 180 deg) a free primitive pointing sideways or back
+        # always beats a near-collision one through a doorway (docs/architecture.md).
+        cost: {preferred_goal_angle_deg: 50}
 include: [robustness.yaml]  # appended after the environments below
 environments:
   - {name: corridor_0.8}
@@ -36,9 +41,16 @@ environments:
   - {name: vertical_sinusoid}   # requires flight: aerial only
   - {name: t_junction}
   - {name: y_junction}
-  - {name: multi_path}
+  # Several paths between two corridors: wall following (a body-frame goal) circles the outer
+  # wall for ever, as the thesis warns (§9.3); this run gives the exit as a point goal instead.
+  - name: multi_path
+    goal: {point: [27.0, 0.0, 1.0]}
   - {name: rough_tunnel}
-  - {name: dusty_tunnel}
+  # Dense dust clouds filling the tunnel: the VLP-16 in dual-return mode with the dust filter,
+  # as the thesis ran it (§6.3.2); robustness.yaml has the run without the filter.
+  - name: dusty_tunnel
+    lidar: {dual_return: true}
+    planner: {local_planner: {cloud: {dust: {enabled: true}}}}
   # A floor-to-1.5 m barrier across the tunnel: only flying over it reaches the end. Rolling, the
   # planner finds every primitive blocked in front of the barrier and says so.
   - name: barrier_tunnel

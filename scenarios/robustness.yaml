@@ -1,13 +1,18 @@
 # Robustness runs of the default suite: dust with and without the dust filter, odometry dropouts
 # while wall following in the gravity-aligned body frame, and sensor noise.
 environments:
+  # Negative control (thesis §6.3.2, the Mueller tunnel): without the filter the dust looks like
+  # a wall and the vehicle never gets through.
   - name: dust_no_filter
     builtin: dusty_tunnel
     modes: [ground]
+    expected: timeout
+    lidar: {dual_return: true}
     planner: {local_planner: {cloud: {dust: {enabled: false}}}}
   - name: dust_filter
     builtin: dusty_tunnel
-    modes: [ground]
+    modes: [ground, aerial]
+    lidar: {dual_return: true}
     planner: {local_planner: {cloud: {dust: {enabled: true}}}}
   # Localisation lost twice for 5 s: wall following needs no position in this planning frame.
   - name: odometry_dropouts

@@ -237,6 +237,33 @@ std::size_t DustFilter::apply(std::vector<Point>& points) {
         remove_[i] |= kRemove;
       }
     }
+
+    if (params_.majority_fraction <= 1.0) {
+      const auto k = static_cast<std::ptrdiff_t>(params_.half_window);
+      const auto m = static_cast<std::ptrdiff_t>(seq_.size());
+      majority_.assign(seq_.size(), 0);
+      for (std::ptrdiff_t j = 0; j < m; ++j) {
+        const std::uint32_t i = seq_[j];
+        if ((remove_[i] & (kRemove | kPairedLast)) != 0 || range_[i] > max_range) {
+          continue;
+        }
+        const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(0, j - k);
+        const std::ptrdiff_t hi = std::min<std::ptrdiff_t>(m - 1, j + k);
+        std::ptrdiff_t flagged = 0;
+        for (std::ptrdiff_t q = lo; q <= hi; ++q) {
+          flagged += (q != j && (remove_[seq_[q]] & kRemove) != 0) ? 1 : 0;
+        }
+        const auto others = static_cast<double>(hi - lo);
+        if (others > 0.0 && static_cast<double>(flagged) >= params_.majority_fraction * others) {
+          majority_[j] = 1;
+        }
+      }
+      for (std::ptrdiff_t j = 0; j < m; ++j) {
+        if (majority_[j] != 0) {
+          remove_[seq_[j]] |= kRemove;
+        }
+      }
+    }
   }
 
   std::size_t kept = 0;

@@ -67,6 +67,7 @@ void DustFilterParams::validate() const {
   requirePositive("dust.max_dust_range_m", max_dust_range_m);
   requireNonNegative("dust.dual_min_separation_m", dual_min_separation_m);
   requireNonNegative("dust.dual_neighbour_fraction", dual_neighbour_fraction);
+  requireNonNegative("dust.majority_fraction", majority_fraction);
 }
 
 void CloudFilterParams::validate() const {

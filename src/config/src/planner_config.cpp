@@ -38,7 +38,7 @@ void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
   n.read("max_range_m", p.max_range_m);
   if (auto d = n.optionalChild("dust")) {
     d->rejectUnknownKeys({"enabled", "half_window", "variance_threshold_m2", "max_dust_range_m", "dual_return",
-                          "dual_min_separation_m", "dual_neighbour_fraction"});
+                          "dual_min_separation_m", "dual_neighbour_fraction", "majority_fraction"});
     d->read("enabled", p.dust.enabled);
     d->read("half_window", p.dust.half_window);
     d->read("variance_threshold_m2", p.dust.variance_threshold_m2);
@@ -46,6 +46,7 @@ void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
     d->read("dual_return", p.dust.dual_return);
     d->read("dual_min_separation_m", p.dust.dual_min_separation_m);
     d->read("dual_neighbour_fraction", p.dust.dual_neighbour_fraction);
+    d->read("majority_fraction", p.dust.majority_fraction);
   }
   if (auto s = n.optionalChild("sensor_pose")) {
     s->rejectUnknownKeys({"xyz", "rpy_deg"});
@@ -107,7 +108,8 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
       readPrimitiveParams(*a, c.motion_primitives.aerial);
     }
     if (auto cost = mp->optionalChild("cost")) {
-      cost->rejectUnknownKeys({"collision_buffer_m", "near_collision_buffer_m", "goal_weight"});
+      cost->rejectUnknownKeys({"collision_buffer_m", "near_collision_buffer_m", "goal_weight", "preferred_goal_angle_deg"});
+      cost->readDegrees("preferred_goal_angle_deg", c.motion_primitives.cost.preferred_goal_angle_rad);
       cost->read("collision_buffer_m", c.motion_primitives.cost.collision_buffer_m);
       cost->read("near_collision_buffer_m", c.motion_primitives.cost.near_collision_buffer_m);
       cost->read("goal_weight", c.motion_primitives.cost.goal_weight);

@@ -44,6 +44,8 @@ void CostParams::validate() const {
           "must be greater than cost.collision_buffer_m");
   require(std::isfinite(goal_weight) && goal_weight > 0.0, "cost.goal_weight", goal_weight,
           "must be > 0");
+  require(std::isfinite(preferred_goal_angle_rad) && preferred_goal_angle_rad > 0.0,
+          "cost.preferred_goal_angle", preferred_goal_angle_rad, "must be > 0");
 }
 
 void TargetParams::validate() const {
@@ -130,6 +132,8 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
 
   std::optional<std::uint32_t> best;
   double best_cost = std::numeric_limits<double>::infinity();
+  std::optional<std::uint32_t> best_outside;  // best with a_g beyond the preferred cone
+  double best_outside_cost = std::numeric_limits<double>::infinity();
   for (std::uint32_t i = 0; i < prims.size(); ++i) {
     const Primitive& prim = prims[i];
     float d = cap;
@@ -158,10 +162,17 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     const bool selectable = prim.kind == PrimitiveKind::Regular &&
                             (e.classification == PrimitiveClass::Free ||
                              e.classification == PrimitiveClass::NearCollision);
-    if (selectable && e.cost < best_cost) {
+    const bool inside = a_g <= cp.preferred_goal_angle_rad;
+    if (selectable && inside && e.cost < best_cost) {
       best_cost = e.cost;
       best = i;
+    } else if (selectable && !inside && e.cost < best_outside_cost) {
+      best_outside_cost = e.cost;
+      best_outside = i;
     }
+  }
+  if (!best) {
+    best = best_outside;
   }
 
   PositionTarget& t = out.target;

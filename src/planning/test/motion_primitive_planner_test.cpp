@@ -161,3 +161,43 @@ TEST(MotionPrimitivePlanner, DeterministicForTheSameInput) {
 
 }  // namespace
 }  // namespace burrow
+
+namespace burrow {
+namespace {
+
+// A doorway ahead (a wall across the path with a 1.0 m gap) and open space to the sides: the
+// thesis's rule takes a free sideways primitive over the near-collision one through the door;
+// a 50 deg selection cone goes through.
+TEST(MotionPrimitivePlanner, PreferredGoalConeTakesTheDoorway) {
+  std::vector<Vec3f> wall;
+  for (double y = -4.0; y <= 4.0; y += 0.05) {
+    if (std::abs(y) < 0.5) {
+      continue;
+    }
+    for (double z = -0.2; z <= 1.5; z += 0.1) {
+      wall.emplace_back(1.2, y, z);
+    }
+  }
+  PointKdTree tree;
+  tree.build(wall);
+  PlanningInput in;
+  in.obstacles = &tree;
+  in.state = test::stateAt(0.0, 0.0, 0.0, 0.0);
+  in.mode = MobilityMode::Ground;
+  auto params = MotionPrimitivePlannerParams::defaults();
+  PlanResult thesis;
+  MotionPrimitivePlanner(params).plan(in, thesis);
+  ASSERT_EQ(thesis.status, PlannerStatus::Running);
+  EXPECT_EQ(thesis.evaluations[*thesis.selected].classification, PrimitiveClass::Free);
+  EXPECT_GT(std::abs(thesis.primitives.primitives[*thesis.selected].azimuth_rad), deg2rad(50.0));
+
+  params.cost.preferred_goal_angle_rad = deg2rad(50.0);
+  PlanResult cone;
+  MotionPrimitivePlanner(params).plan(in, cone);
+  ASSERT_EQ(cone.status, PlannerStatus::Running);
+  EXPECT_NEAR(cone.primitives.primitives[*cone.selected].azimuth_rad, 0.0, 0.1);
+  EXPECT_EQ(cone.evaluations[*cone.selected].classification, PrimitiveClass::NearCollision);
+}
+
+}  // namespace
+}  // namespace burrow

@@ -47,6 +47,10 @@ struct DustFilterParams {
   /// A suspect (strongest nearer than last) is dust when at least this fraction of the firings
   /// within half_window along its ring are suspects too; > 1 disables the rule.
   double dual_neighbour_fraction{0.5};
+  /// Second pass along each ring: a point (other than the last return of a split firing) whose
+  /// half_window neighbours on each side were flagged as dust in at least this fraction is dust
+  /// too; it catches the low-variance rims of dense dust clouds. > 1 disables the pass.
+  double majority_fraction{0.6};
   /// @throws ConfigError on bad values.
   void validate() const;
 };
@@ -76,6 +80,7 @@ class DustFilter {
   std::vector<float> centred_var_;    // per point
   std::vector<float> eroded_var_;     // per point
   std::vector<std::uint32_t> seq_;    // one sequence of the current ring
+  std::vector<std::uint8_t> majority_;  // second-pass flags along seq_
   std::vector<float> seq_azimuth_;    // azimuth_ and range_ gathered along seq_
   std::vector<float> seq_range_;
   std::vector<float> window_var_;  // per window of seq_

@@ -24,6 +24,11 @@ struct CostParams {
   double collision_buffer_m{0.30};       ///< d_c at or below this is a collision [m]
   double near_collision_buffer_m{0.60};  ///< desired distance from walls [m]
   double goal_weight{1.0};               ///< c_gw
+  /// Selection cone [rad]: primitives whose goal angle a_g exceeds it are chosen only when no
+  /// primitive inside the cone is out of collision. pi (the default) is the thesis's rule, under
+  /// which any free primitive, even one pointing backwards, beats a near-collision one straight
+  /// ahead; a narrower cone lets the vehicle take a doorway it fits through.
+  double preferred_goal_angle_rad{3.141592653589793};
   void validate() const;
 };
 
