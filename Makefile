@@ -23,7 +23,10 @@ build: configure
 # planner demo on a synthetic tunnel scan.
 run: deps build
 	@if $(BUILD)/bin/burrow sim --help >/dev/null 2>&1; then \
-	  $(BUILD)/bin/burrow sim $(SCENARIO) --out $(OUT) --jobs $(JOBS); \
+	  $(BUILD)/bin/burrow sim $(SCENARIO) --out $(OUT) --jobs $(JOBS); rc=$$?; \
+	  echo "report: $(OUT)/index.html, records: $(OUT)/results.json"; \
+	  if [ $$rc -eq 1 ]; then echo "make run: some runs did not meet their expected status (see the table; docs/evaluation.md)"; fi; \
+	  [ $$rc -le 1 ]; \
 	else \
 	  $(BUILD)/bin/burrow demo && \
 	  $(BUILD)/bin/burrow demo --width 1.2 && \
