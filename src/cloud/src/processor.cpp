@@ -12,8 +12,8 @@ bool finitePoint(const Point& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-bool insideAny(const std::vector<Box>& boxes, const Vec3f& p) {
-  for (const Box& box : boxes) {
+bool insideAny(const std::vector<Eigen::AlignedBox3f>& boxes, const Vec3f& p) {
+  for (const Eigen::AlignedBox3f& box : boxes) {
     if (box.contains(p)) {
       return true;
     }
@@ -26,7 +26,11 @@ bool insideAny(const std::vector<Box>& boxes, const Vec3f& p) {
 CloudProcessor::CloudProcessor(CloudFilterParams params)
     : params_((params.validate(), std::move(params))),
       dust_(params_.dust),
-      voxel_(params_.voxel_grid) {}
+      voxel_(params_.voxel_grid) {
+  for (const Box& b : params_.crop_boxes_body) {
+    crop_boxes_.emplace_back(b.min.cast<float>(), b.max.cast<float>());
+  }
+}
 
 ProcessedCloud CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
                                        Frame target) {
@@ -58,7 +62,7 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
   body_points_.reserve(raw.points.size());
   auto toBody = [&](const Point& p) {
     const Vec3f p_body = r_bs * p.xyz() + t_bs;
-    if (!(crop && insideAny(params_.crop_boxes_body, p_body))) {
+    if (!(crop && insideAny(crop_boxes_, p_body))) {
       body_points_.push_back(p_body);
     }
   };

@@ -119,6 +119,7 @@ class CloudProcessor {
   CloudFilterParams params_;
   DustFilter dust_;
   VoxelGrid voxel_;
+  std::vector<Eigen::AlignedBox3f> crop_boxes_;  // params_.crop_boxes_body in float
   std::vector<Point> scratch_;
   std::vector<Vec3f> body_points_;
   std::vector<Vec3f> voxel_points_;
