@@ -5,18 +5,14 @@
 
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
+#include "require.hpp"
 #include "burrow/planning/baselines.hpp"
 
 namespace burrow {
 namespace {
 
-void require(bool ok, const std::string& field, double value, const char* rule) {
-  if (!ok) {
-    throw ConfigError(field + " " + rule + " (got " + std::to_string(value) + ")");
-  }
-}
-
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+using detail::positive;
+using detail::require;
 
 // Points of the obstacle tree expressed in the gravity-aligned body frame.
 template <typename F>

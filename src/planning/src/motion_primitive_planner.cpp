@@ -8,15 +8,12 @@
 
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
+#include "require.hpp"
 
 namespace burrow {
 namespace {
 
-void require(bool ok, const std::string& field, double value, const char* rule) {
-  if (!ok) {
-    throw ConfigError(field + " " + rule + " (got " + std::to_string(value) + ")");
-  }
-}
+using detail::require;
 
 double angleBetween(const Vec3& a, const Vec3& b) {
   const double na = a.norm();
