@@ -134,6 +134,9 @@ struct EnvironmentRun::Impl {
     if (auto m = odometry.measure(truth)) {
       planner->onState(*m);
       last_odom = *m;
+      if (observer != nullptr) {
+        observer->onOdometry(m->stamp, *m);
+      }
       yaw_estimate = m->yaw;
       last_fed = m->stamp;
       return;
@@ -195,6 +198,19 @@ struct EnvironmentRun::Impl {
     }
     target = toWorld(plan.target, odometry.odomFromWorld().inverse(), odometry.yawOffset());
     target.mobility_mode = run.mode;
+    if (observer != nullptr) {
+      const CycleView view{.t = truth.stamp,
+                           .truth = truth,
+                           .odometry = last_odom,
+                           .localisation_lost = odometry.localisationLost(truth.stamp),
+                           .cloud = cloud,
+                           .T_body_sensor = T_body_sensor,
+                           .clearance = c,
+                           .plan = plan,
+                           .target_world = target,
+                           .mode = vehicle.mode()};
+      observer->onCycle(view);
+    }
   }
 
   /// Gap between the collision volume and the environment [m]; negative when overlapping.
@@ -224,6 +240,9 @@ struct EnvironmentRun::Impl {
     result.reason = std::move(reason);
     result.event_position = vehicle.state().position;
     sample(true);
+    if (observer != nullptr) {
+      observer->onFinished(result);
+    }
   }
 
   Status step() {
@@ -252,6 +271,9 @@ struct EnvironmentRun::Impl {
     result.aerial_time_s = energy.secondsIn(MobilityMode::Aerial);
     result.sim_time_s = s.stamp;
 
+    if (observer != nullptr) {
+      observer->onStep(s.stamp, s, vehicle.mode());
+    }
     const double gap = clearanceGap();
     result.min_clearance_m = std::min(result.min_clearance_m, gap);
     if (gap < 0.0) {
@@ -298,6 +320,7 @@ struct EnvironmentRun::Impl {
   double yaw_estimate{0.0};
   double last_fed{-kInf};
   double next_sample_t{0.0};
+  RunObserver* observer{nullptr};
   RunResult result;
 };
 
@@ -315,6 +338,7 @@ EnvironmentRun::EnvironmentRun(const PreparedRun& run, const SimOptions& options
 EnvironmentRun::~EnvironmentRun() = default;
 
 Status EnvironmentRun::step() { return impl_->step(); }
+void EnvironmentRun::setObserver(RunObserver* observer) { impl_->observer = observer; }
 
 namespace {
 double threadCpuSeconds() {
@@ -342,7 +366,7 @@ double EnvironmentRun::time() const { return impl_->vehicle.state().stamp; }
 const State& EnvironmentRun::truth() const { return impl_->vehicle.state(); }
 const RunResult& EnvironmentRun::result() const { return impl_->result; }
 
-RunResult runOne(const PreparedRun& run, const SimOptions& options) {
+RunResult runOne(const PreparedRun& run, const SimOptions& options, RunObserver* observer) {
   if (run.spec != nullptr && !run.spec->enabled) {
     RunResult r;
     r.id = run.id;
@@ -356,6 +380,7 @@ RunResult runOne(const PreparedRun& run, const SimOptions& options) {
     return r;
   }
   EnvironmentRun sim(run, options);
+  sim.setObserver(observer);
   return sim.run();
 }
 
@@ -379,7 +404,11 @@ SuiteResult runSuite(const std::vector<PreparedRun>& runs, const SimOptions& opt
     for (std::size_t i = next++; i < runs.size(); i = next++) {
       RunResult r;
       try {
-        r = runOne(runs[i], options);
+        std::unique_ptr<RunObserver> observer;
+        if (suite_options.make_observer) {
+          observer = suite_options.make_observer(runs[i]);
+        }
+        r = runOne(runs[i], options, observer.get());
       } catch (const std::exception& e) {
         r.id = runs[i].id;
         r.name = runs[i].spec != nullptr ? runs[i].spec->name : runs[i].id;

@@ -69,6 +69,36 @@ struct RunResult {
   [[nodiscard]] bool met() const { return status == expected; }
 };
 
+/// What one planning cycle of a run saw and decided, handed to a RunObserver. References are
+/// valid only during the call.
+struct CycleView {
+  double t{0.0};                      ///< simulated time [s]
+  const State& truth;                 ///< true vehicle state, world frame
+  const std::optional<State>& odometry;  ///< last odometry measurement, odometry frame (empty: none yet)
+  bool localisation_lost{false};      ///< odometry in a dropout at t
+  const PointCloud& cloud;            ///< the LIDAR scan, sensor frame, stamped t
+  const Transform3& T_body_sensor;    ///< sensor extrinsics
+  const Clearance& clearance;         ///< bottom / top clearance handed to the planner [m]
+  const PlanResult& plan;             ///< the planner's decision (target in the odometry frame)
+  const PositionTarget& target_world;  ///< the target as the vehicle model reads it (world frame)
+  MobilityMode mode{MobilityMode::Ground};  ///< mode the vehicle is in
+};
+
+/// Hooks into a run (recording, live visualisation). Called on the thread that runs it; must not
+/// change the run. The default implementations do nothing.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  /// After each planning cycle (at the LIDAR rate).
+  virtual void onCycle(const CycleView& /*view*/) {}
+  /// After each odometry measurement the planner received (odometry frame).
+  virtual void onOdometry(double /*t*/, const State& /*measured*/) {}
+  /// After each simulation step, with the true state (world frame).
+  virtual void onStep(double /*t*/, const State& /*truth*/, MobilityMode /*mode*/) {}
+  /// Once, when the run reached a terminal status.
+  virtual void onFinished(const RunResult& /*result*/) {}
+};
+
 /// A single environment run, stepped explicitly (tests) or by run(). Not thread safe; distinct
 /// instances are independent and may run on different threads.
 class EnvironmentRun {
@@ -78,6 +108,8 @@ class EnvironmentRun {
   /// @throws ConfigError for invalid parameters of any component.
   EnvironmentRun(const PreparedRun& run, const SimOptions& options);
   ~EnvironmentRun();
+  /// Attaches an observer (not owned; must outlive the run, or be detached with nullptr).
+  void setObserver(RunObserver* observer);
   EnvironmentRun(const EnvironmentRun&) = delete;
   EnvironmentRun& operator=(const EnvironmentRun&) = delete;
 
@@ -97,7 +129,9 @@ class EnvironmentRun {
 };
 
 /// Runs one prepared run to completion (NotTesting when its environment is disabled).
-RunResult runOne(const PreparedRun& run, const SimOptions& options);
+/// @param observer optional hooks (not owned)
+RunResult runOne(const PreparedRun& run, const SimOptions& options,
+                 RunObserver* observer = nullptr);
 
 /// Options of runSuite.
 struct RunSuiteOptions {
@@ -105,6 +139,9 @@ struct RunSuiteOptions {
   /// Called (serialised, from the worker threads) after each run finishes, with the finished
   /// count and the total.
   std::function<void(const RunResult&, std::size_t done, std::size_t total)> on_finished;
+  /// Optional: makes an observer per run (called on the worker thread before the run starts;
+  /// the observer is destroyed after the run). Empty or returning nullptr: no observer.
+  std::function<std::unique_ptr<RunObserver>(const PreparedRun&)> make_observer;
 };
 
 /// Results of a suite, in the order of the prepared runs.
