@@ -223,6 +223,57 @@ void BM_AStarCold(benchmark::State& state) {
 }
 BENCHMARK(BM_AStarCold)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
+// A terrain layer over the whole big map at 0.1 m (400 x 400 cells): easy, with seeded discs of
+// difficult (r 0.5-1.5 m) and untraversable (r 0.3-1 m) terrain. Arg 0: all easy (the cost of the
+// column lookup alone), 1: with the patches.
+const burrow::TraversabilityLayer& terrainLayer(bool patches) {
+  static const auto make = [](bool with) {
+    burrow::TraversabilityLayer layer(burrow::Vec2::Zero(), 0.1, {400, 400},
+                                      burrow::Traversability::Easy);
+    if (!with) {
+      return layer;
+    }
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int k = 0; k < 120; ++k) {
+      const bool rock = k % 3 == 0;
+      const burrow::Vec2 c(40.0 * u(rng), 40.0 * u(rng));
+      const double r = rock ? 0.3 + 0.7 * u(rng) : 0.5 + 1.0 * u(rng);
+      for (int j = 0; j < 400; ++j) {
+        for (int i = 0; i < 400; ++i) {
+          if ((layer.center({i, j}) - c).norm() <= r) {
+            layer.set({i, j}, rock ? burrow::Traversability::Untraversable
+                                   : burrow::Traversability::Difficult);
+          }
+        }
+      }
+    }
+    return layer;
+  };
+  static const burrow::TraversabilityLayer easy = make(false);
+  static const burrow::TraversabilityLayer rough = make(true);
+  return patches ? rough : easy;
+}
+
+void BM_AStarTerrain(benchmark::State& state) {
+  const World& w = bigWorld(Shape::Z);
+  const auto& layer = terrainLayer(state.range(0) != 0);
+  AStarPlanner planner;
+  PathResult r = planner.plan(w.grid, layer, w.start, w.goal);
+  for (auto _ : state) {
+    r = planner.plan(w.grid, layer, w.start, w.goal);
+    benchmark::DoNotOptimize(r.cost);
+  }
+  report(state, r);
+}
+BENCHMARK(BM_AStarTerrain)
+    ->ArgName("patches")
+    ->Arg(0)
+    ->Arg(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond);
+
 void BM_AStar_Small(benchmark::State& state) {
   const World& w = smallWorld();
   AStarPlanner planner;

@@ -11,3 +11,9 @@ burrow_add_test(mesh_test SOURCES test/mesh_test.cpp LIBS burrow::sim)
 burrow_add_test(world_test SOURCES test/world_test.cpp LIBS burrow::sim)
 burrow_add_test(sensors_test SOURCES test/sensors_test.cpp LIBS burrow::sim)
 burrow_add_test(environments_test SOURCES test/environments_test.cpp LIBS burrow::sim)
+burrow_add_test(floor_environments_test SOURCES test/floor_environments_test.cpp LIBS burrow::sim)
+# The floor features through the terrain analysis (terrain is added before sim).
+if(TARGET burrow::terrain)
+  burrow_add_test(floor_terrain_test SOURCES test/floor_terrain_test.cpp
+    LIBS burrow::sim burrow::terrain)
+endif()

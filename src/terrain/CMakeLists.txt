@@ -21,6 +21,13 @@ burrow_add_module(terrain
   PUBLIC_DEPS burrow::core
   PRIVATE_DEPS ${PCL_LIBRARIES} PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 target_include_directories(burrow_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# The planner layer (TerrainMapper -> burrow::mapping's TraversabilityLayer) when mapping is built
+# (it is added before terrain); a subset build without mapping leaves it out.
+if(TARGET burrow::mapping)
+  target_sources(burrow_terrain PRIVATE src/terrain_mapper.cpp)
+  target_link_libraries(burrow_terrain PUBLIC burrow::mapping)
+endif()
 target_compile_definitions(burrow_terrain PRIVATE ${PCL_DEFINITIONS})
 
 # `burrow terrain` reads clouds through burrow::io (added before terrain); the command compiles
@@ -32,6 +39,9 @@ endif()
 
 set(BURROW_TERRAIN_TESTS plane_fit terrain_params fast_terrain_analyzer terrain_agreement landing
     terrain_report)
+if(TARGET burrow::mapping)
+  list(APPEND BURROW_TERRAIN_TESTS terrain_mapper)
+endif()
 foreach(unit IN LISTS BURROW_TERRAIN_TESTS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${unit}_test.cpp)
     burrow_add_test(${unit}_test SOURCES test/${unit}_test.cpp

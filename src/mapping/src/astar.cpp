@@ -14,13 +14,13 @@ namespace burrow {
 
 namespace {
 
-constexpr std::uint32_t kClassMask = 0x3U;
-constexpr std::uint32_t kUnclassified = 0x3U;
-constexpr std::uint32_t kClosed = 0x4U;
-constexpr std::uint32_t kDirShift = 3;
+constexpr std::uint32_t kClassMask = 0x7U;  // a detail::Kind
+constexpr std::uint32_t kUnclassified = 0x7U;
+constexpr std::uint32_t kClosed = 0x8U;
+constexpr std::uint32_t kDirShift = 4;
 constexpr std::uint32_t kDirMask = 0x1FU << kDirShift;
-constexpr std::uint32_t kStampShift = 8;
-constexpr std::uint32_t kMaxStamp = 1U << 24;
+constexpr std::uint32_t kStampShift = 9;
+constexpr std::uint32_t kMaxStamp = 1U << 23;
 constexpr float kInfF = std::numeric_limits<float>::infinity();
 
 // Heap key: least f first; among equal f the deeper node (larger g), which cuts the expansions
@@ -153,28 +153,46 @@ void AStarParams::validate() const {
   requireAtLeast(clearance_m, 0.0, "clearance_m");
   requireAtLeast(body_height_m, 0.0, "body_height_m");
   requireAtLeast(unknown_cost_factor, 1.0, "unknown_cost_factor");
+  requireAtLeast(difficult_cost_factor, 1.0, "difficult_cost_factor");
+  requireAtLeast(unknown_terrain_cost_factor, 1.0, "unknown_terrain_cost_factor");
 }
 
 NodeClass classifyNode(const VoxelGrid3& grid, const AStarParams& params, const Index3& cell) {
   return detail::Classifier(grid, params).classify(cell);
 }
 
-double nodeCostPerMetre(const AStarParams& params, Occupancy occupancy, NodeClass node_class) {
-  double cost = params.ground_cost;
-  if (node_class == NodeClass::Air) {
-    cost *= params.air_cost_factor;
+NodeClass classifyNode(const VoxelGrid3& grid, const TraversabilityLayer& terrain,
+                       const AStarParams& params, const Index3& cell) {
+  return detail::Classifier(grid, params, &terrain).classify(cell);
+}
+
+double nodeCostPerMetre(const AStarParams& params, Occupancy occupancy, NodeClass node_class,
+                        Traversability terrain) {
+  std::uint8_t kind = static_cast<std::uint8_t>(node_class);
+  if (node_class == NodeClass::Ground) {
+    kind = detail::groundKind(params, terrain);
+    if (kind == detail::kAir) {
+      return detail::kInf;
+    }
   }
-  if (occupancy == Occupancy::Unknown && params.unknown_policy == UnknownPolicy::Penalised) {
-    cost *= params.unknown_cost_factor;
-  }
-  return cost;
+  return detail::kindCostPerMetre(params, occupancy == Occupancy::Unknown, kind);
 }
 
 AStarPlanner::AStarPlanner(const AStarParams& params) : params_(params) { params_.validate(); }
 
 PathResult AStarPlanner::plan(const VoxelGrid3& grid, const Vec3& start, const Vec3& goal) {
+  return search(grid, nullptr, start, goal);
+}
+
+PathResult AStarPlanner::plan(const VoxelGrid3& grid, const TraversabilityLayer& terrain,
+                              const Vec3& start, const Vec3& goal) {
+  return search(grid, &terrain, start, goal);
+}
+
+PathResult AStarPlanner::search(const VoxelGrid3& grid, const TraversabilityLayer* terrain,
+                                const Vec3& start, const Vec3& goal) {
   PathResult result;
-  const detail::Classifier classifier(grid, params_);
+  detail::Classifier classifier(grid, params_, terrain);
   detail::Endpoints ends;
   if (const auto status = detail::prepare(grid, classifier, start, goal, ends)) {
     result.status = *status;
@@ -188,6 +206,7 @@ PathResult AStarPlanner::plan(const VoxelGrid3& grid, const Vec3& start, const V
   if (cells_.size() < n) {
     cells_.resize(n, Cell{kInfF, 0});
   }
+  classifier.prepareColumns();
   if (++stamp_ >= kMaxStamp) {  // the stamp wrapped: invalidate everything once
     for (auto& c : cells_) {
       c.meta = 0;
@@ -215,18 +234,17 @@ PathResult AStarPlanner::plan(const VoxelGrid3& grid, const Vec3& start, const V
   }
   const double h_scale = grid.resolution() * params_.ground_cost;
   const auto occupancy = grid.cells();
-  // Cost per metre by whether the cell is unknown and by class (Blocked, Ground, Air).
-  std::array<std::array<double, 3>, 2> cost_per_m{};
+  // Cost per metre by whether the cell is unknown and by kind (Blocked, Ground, Air, terrain).
+  std::array<std::array<double, detail::kKinds>, 2> cost_per_m{};
   for (int unknown = 0; unknown < 2; ++unknown) {
-    for (int cls = 0; cls < 3; ++cls) {
-      cost_per_m[unknown][cls] = nodeCostPerMetre(
-          params_, unknown ? Occupancy::Unknown : Occupancy::Free, static_cast<NodeClass>(cls));
+    for (std::uint8_t kind = 0; kind < detail::kKinds; ++kind) {
+      cost_per_m[unknown][kind] = detail::kindCostPerMetre(params_, unknown != 0, kind);
     }
   }
-  // Step costs by unknown, class and direction, in float like g.
-  std::array<std::array<std::array<float, 26>, 3>, 2> step_cost{};
+  // Step costs by unknown, kind and direction, in float like g.
+  std::array<std::array<std::array<float, 26>, detail::kKinds>, 2> step_cost{};
   for (int unknown = 0; unknown < 2; ++unknown) {
-    for (int cls = 0; cls < 3; ++cls) {
+    for (std::size_t cls = 0; cls < detail::kKinds; ++cls) {
       for (std::size_t k = 0; k < 26; ++k) {
         step_cost[unknown][cls][k] = static_cast<float>(step[k] * cost_per_m[unknown][cls]);
       }
@@ -250,8 +268,8 @@ PathResult AStarPlanner::plan(const VoxelGrid3& grid, const Vec3& start, const V
   Cell& s = touch(start_index);
   s.g = 0.0F;
   s.meta = (s.meta & ~kClassMask) |
-           static_cast<std::uint32_t>(ends.start_mode == MobilityMode::Ground ? NodeClass::Ground
-                                                                              : NodeClass::Air);
+           static_cast<std::uint32_t>(ends.start_mode == MobilityMode::Ground ? detail::kGround
+                                                                              : detail::kAir);
   heap_.clear();
   heap_.push_back({heapKey(heuristic(ends.start.x(), ends.start.y(), ends.start.z()), 0.0F),
                    static_cast<std::uint32_t>(start_index)});
@@ -299,10 +317,10 @@ PathResult AStarPlanner::plan(const VoxelGrid3& grid, const Vec3& start, const V
       }
       if ((nc.meta & kClassMask) == kUnclassified) {
         nc.meta = (nc.meta & ~kClassMask) |
-                  static_cast<std::uint32_t>(classifier.classifyAt(Index3(vx, vy, vz), vi));
+                  static_cast<std::uint32_t>(classifier.kindAt(Index3(vx, vy, vz), vi));
       }
       const std::uint32_t cls = nc.meta & kClassMask;
-      if (cls == static_cast<std::uint32_t>(NodeClass::Blocked)) {
+      if (cls == detail::kBlocked) {
         continue;
       }
       const float ng = g + step_cost[occupancy[vi] == Occupancy::Unknown ? 1 : 0][cls][k];
@@ -330,17 +348,18 @@ PathResult AStarPlanner::plan(const VoxelGrid3& grid, const Vec3& start, const V
         return i - delta[dir];
       },
       [this](std::int64_t i) {
-        return static_cast<NodeClass>(cells_[static_cast<std::size_t>(i)].meta & kClassMask);
+        return detail::classOf(
+            static_cast<std::uint8_t>(cells_[static_cast<std::size_t>(i)].meta & kClassMask));
       },
       result.path);
   // Re-sum the cost in double so that it does not carry the float rounding of the search.
   for (std::size_t i = 1; i < result.path.size(); ++i) {
     const PathNode& node = result.path[i];
-    const NodeClass cls = static_cast<NodeClass>(cells_[grid.linear(node.cell)].meta & kClassMask);
+    const auto cls = static_cast<std::size_t>(cells_[grid.linear(node.cell)].meta & kClassMask);
     const double length = (node.cell - result.path[i - 1].cell).cast<double>().norm();
     result.cost +=
         length * grid.resolution() *
-        cost_per_m[grid.at(node.cell) == Occupancy::Unknown ? 1 : 0][static_cast<std::size_t>(cls)];
+        cost_per_m[grid.at(node.cell) == Occupancy::Unknown ? 1 : 0][cls];
   }
   return result;
 }
@@ -349,6 +368,12 @@ PathResult planPath(const VoxelGrid3& grid, const Vec3& start, const Vec3& goal,
                     const AStarParams& params) {
   AStarPlanner planner(params);
   return planner.plan(grid, start, goal);
+}
+
+PathResult planPath(const VoxelGrid3& grid, const TraversabilityLayer& terrain, const Vec3& start,
+                    const Vec3& goal, const AStarParams& params) {
+  AStarPlanner planner(params);
+  return planner.plan(grid, terrain, start, goal);
 }
 
 std::optional<PathNode> nextWaypoint(const PathResult& result, double lookahead_m) {

@@ -43,10 +43,65 @@ inline const Neighbourhood& neighbourhood() {
   return n;
 }
 
+/// Internal node kinds: the NodeClass values, then ground nodes whose terrain changes the cost.
+enum Kind : std::uint8_t {
+  kBlocked = 0,
+  kGround = 1,
+  kAir = 2,
+  kGroundDifficult = 3,      // over Difficult terrain
+  kGroundUnknownTerrain = 4,  // over Unknown terrain under unknown_terrain_policy = Penalised
+  kKinds = 5,
+};
+
+inline NodeClass classOf(std::uint8_t kind) {
+  return kind >= kGroundDifficult ? NodeClass::Ground : static_cast<NodeClass>(kind);
+}
+
+/// Cost per metre of entering a node of `kind` (not Blocked).
+inline double kindCostPerMetre(const AStarParams& params, bool unknown_voxel, std::uint8_t kind) {
+  double cost = params.ground_cost;
+  if (kind == kAir) {
+    cost *= params.air_cost_factor;
+  } else if (kind == kGroundDifficult) {
+    cost *= params.difficult_cost_factor;
+  } else if (kind == kGroundUnknownTerrain) {
+    cost *= params.unknown_terrain_cost_factor;
+  }
+  if (unknown_voxel && params.unknown_policy == UnknownPolicy::Penalised) {
+    cost *= params.unknown_cost_factor;
+  }
+  return cost;
+}
+
+/// Kind of a supported (would-be ground) node over terrain of class `t`.
+inline std::uint8_t groundKind(const AStarParams& params, Traversability t) {
+  switch (t) {
+    case Traversability::Easy:
+      return kGround;
+    case Traversability::Difficult:
+      return kGroundDifficult;
+    case Traversability::Untraversable:
+      return kAir;
+    case Traversability::Unknown:
+      break;
+  }
+  switch (params.unknown_terrain_policy) {
+    case UnknownPolicy::Free:
+      return kGround;
+    case UnknownPolicy::Occupied:
+      return kAir;
+    case UnknownPolicy::Penalised:
+      return kGroundUnknownTerrain;
+  }
+  return kGround;
+}
+
 /// Node classification of a grid under given parameters (see astar.hpp).
 class Classifier {
  public:
-  Classifier(const VoxelGrid3& grid, const AStarParams& params) : grid_(grid), params_(params) {
+  Classifier(const VoxelGrid3& grid, const AStarParams& params,
+             const TraversabilityLayer* terrain = nullptr)
+      : grid_(grid), params_(params), terrain_(terrain) {
     const double res = grid.resolution();
     const double r_cells = params.clearance_m / res;
     const int r = static_cast<int>(std::floor(r_cells + 1e-9));
@@ -72,29 +127,77 @@ class Classifier {
     stride_z_ = sz;
   }
 
-  /// classify() for an in-grid cell given its linear index: linear offsets away from the borders.
-  [[nodiscard]] NodeClass classifyAt(const Index3& c, std::size_t index) const {
+  /// Looks the terrain of every voxel column up once (the layer cell containing the column's
+  /// centre), for kindAt(). Without a layer it does nothing.
+  void prepareColumns() {
+    if (terrain_ == nullptr) {
+      return;
+    }
+    // Axis-aligned grids: the layer column of a voxel column depends on x only and the layer row
+    // on y only (the same floor() as TraversabilityLayer::find), so two short tables suffice.
+    const Index3& d = grid_.dims();
+    const TraversabilityLayer& t = *terrain_;
+    auto layerIndex = [&](int axis, int n) {
+      std::vector<int> out(static_cast<std::size_t>(n), -1);
+      if (t.empty()) {
+        return out;
+      }
+      for (int k = 0; k < n; ++k) {
+        Index3 c = Index3::Zero();
+        c[axis] = k;
+        const double q = std::floor((grid_.center(c)[axis] - t.origin()[axis]) / t.resolution());
+        if (q >= 0.0 && q < t.dims()[axis]) {
+          out[static_cast<std::size_t>(k)] = static_cast<int>(q);
+        }
+      }
+      return out;
+    };
+    const std::vector<int> li = layerIndex(0, d.x());
+    const std::vector<int> lj = layerIndex(1, d.y());
+    const std::uint8_t unknown = groundKind(params_, Traversability::Unknown);
+    const auto cells = t.cells();
+    columns_.resize(static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(d.y()));
+    for (int y = 0; y < d.y(); ++y) {
+      for (int x = 0; x < d.x(); ++x) {
+        const int i = li[static_cast<std::size_t>(x)];
+        const int j = lj[static_cast<std::size_t>(y)];
+        columns_[static_cast<std::size_t>(x) + static_cast<std::size_t>(d.x()) * y] =
+            i < 0 || j < 0 ? unknown : groundKind(params_, cells[t.linear(Index2(i, j))]);
+      }
+    }
+  }
+
+  /// kind() for an in-grid cell given its linear index: linear offsets away from the borders.
+  /// Uses the column table of prepareColumns() when there is a layer.
+  [[nodiscard]] std::uint8_t kindAt(const Index3& c, std::size_t index) const {
     const Index3& d = grid_.dims();
     if (c.x() < radius_ || c.y() < radius_ || c.x() + radius_ >= d.x() ||
         c.y() + radius_ >= d.y() || c.z() + up_ >= d.z() || c.z() < support_) {
-      return classify(c);
+      return kind(c);
     }
     const Occupancy* cell = grid_.cells().data() + index;
     if (*cell == Occupancy::Occupied ||
         (*cell == Occupancy::Unknown && params_.unknown_policy == UnknownPolicy::Occupied)) {
-      return NodeClass::Blocked;
+      return kBlocked;
     }
     for (const std::int64_t offset : cylinder_) {
       if (cell[offset] == Occupancy::Occupied) {
-        return NodeClass::Blocked;
+        return kBlocked;
       }
+    }
+    if (*cell == Occupancy::Unknown && !params_.unknown_ground) {
+      return kAir;
     }
     for (int k = 1; k <= support_; ++k) {
       if (cell[-k * stride_z_] == Occupancy::Occupied) {
-        return NodeClass::Ground;
+        if (columns_.empty()) {
+          return kGround;
+        }
+        return columns_[static_cast<std::size_t>(c.x()) +
+                        static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(c.y())];
       }
     }
-    return NodeClass::Air;
+    return kAir;
   }
 
   [[nodiscard]] bool occupied(int x, int y, int z) const {
@@ -111,28 +214,39 @@ class Classifier {
     return false;
   }
 
-  [[nodiscard]] NodeClass classify(const Index3& c) const {
+  /// Internal kind of `c` (kBlocked outside the grid), looking the terrain up directly.
+  [[nodiscard]] std::uint8_t kind(const Index3& c) const {
     if (!grid_.contains(c)) {
-      return NodeClass::Blocked;
+      return kBlocked;
     }
     const Occupancy occ = grid_.at(c);
     if (occ == Occupancy::Occupied ||
         (occ == Occupancy::Unknown && params_.unknown_policy == UnknownPolicy::Occupied)) {
-      return NodeClass::Blocked;
+      return kBlocked;
     }
     for (int dz = 0; dz <= up_; ++dz) {
       for (const auto& [dx, dy] : disc_) {
         if (occupied(c.x() + dx, c.y() + dy, c.z() + dz)) {
-          return NodeClass::Blocked;
+          return kBlocked;
         }
       }
     }
-    return supported(c) ? NodeClass::Ground : NodeClass::Air;
+    if (!supported(c) || (occ == Occupancy::Unknown && !params_.unknown_ground)) {
+      return kAir;
+    }
+    if (terrain_ == nullptr) {
+      return kGround;
+    }
+    return groundKind(params_, terrain_->atPoint(grid_.center(c).head<2>()));
   }
+
+  [[nodiscard]] NodeClass classify(const Index3& c) const { return classOf(kind(c)); }
 
  private:
   const VoxelGrid3& grid_;
   const AStarParams& params_;
+  const TraversabilityLayer* terrain_{nullptr};
+  std::vector<std::uint8_t> columns_;  // kind of a supported node per (x, y) column
   std::vector<std::pair<int, int>> disc_;
   std::vector<std::int64_t> cylinder_;  // linear offsets of disc_ x [0, up_]
   std::int64_t stride_z_{0};

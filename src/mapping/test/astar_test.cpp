@@ -249,6 +249,25 @@ TEST(ClassifyNode, UnknownPolicy) {
   EXPECT_DOUBLE_EQ(nodeCostPerMetre(p, Occupancy::Free, NodeClass::Air), 5.0);
 }
 
+TEST(ClassifyNode, UnknownGroundSwitch) {
+  VoxelGrid3 grid = floorGrid({5, 5, 4}, 0.2);
+  grid.set({2, 2, 1}, Occupancy::Unknown);
+  AStarParams p;
+  p.unknown_policy = UnknownPolicy::Penalised;
+  EXPECT_EQ(classifyNode(grid, p, {2, 2, 1}), NodeClass::Ground);
+  p.unknown_ground = false;
+  EXPECT_EQ(classifyNode(grid, p, {2, 2, 1}), NodeClass::Air) << "never observed: not a road";
+  EXPECT_EQ(classifyNode(grid, p, {1, 2, 1}), NodeClass::Ground) << "observed free: still ground";
+  // The planner and the appendix oracle agree with the switch off.
+  const Vec3 a = grid.center({0, 2, 1});
+  const Vec3 b = grid.center({4, 2, 1});
+  const PathResult fast = planPath(grid, a, b, p);
+  const PathResult slow = planPathAppendix(grid, a, b, p);
+  ASSERT_TRUE(fast.found());
+  ASSERT_TRUE(slow.found());
+  EXPECT_NEAR(fast.cost, slow.cost, 1e-4 * slow.cost);
+}
+
 // --- simple paths and statuses ------------------------------------------------------------------
 
 TEST(AStar, StraightGroundPath) {
@@ -270,7 +289,8 @@ TEST(AStar, StatusesForBadEndpoints) {
   grid.set({5, 5, 1}, Occupancy::Occupied);
   const Vec3 ok = centre(grid, 1, 1, 1);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& fn : {planPath, planPathAppendix}) {
+  using PlanFn = PathResult (*)(const VoxelGrid3&, const Vec3&, const Vec3&, const AStarParams&);
+  for (const PlanFn fn : {static_cast<PlanFn>(planPath), static_cast<PlanFn>(planPathAppendix)}) {
     EXPECT_EQ(fn(grid, Vec3(-1, 0, 0), ok, {}).status, PathStatus::StartOutsideMap);
     EXPECT_EQ(fn(grid, Vec3(nan, 0, 0), ok, {}).status, PathStatus::StartOutsideMap);
     EXPECT_EQ(fn(grid, ok, Vec3(0.5, 0.5, 9.0), {}).status, PathStatus::GoalOutsideMap);

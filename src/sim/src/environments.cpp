@@ -78,6 +78,7 @@ Environment finish(std::string name, const Layout& layout, const detail::WallOpt
   Environment env;
   env.name = std::move(name);
   env.ceiling_height_m = walls.height;
+  env.min_headroom_m = walls.height;
   env.mesh = detail::extrudeWalls(layout.contours(kGridResolution, kContourTolerance), walls);
   Eigen::AlignedBox2d box = layout.bounds();
   const double margin = 0.5 + 2.0 * walls.roughness;
@@ -389,6 +390,7 @@ Environment verticalSinusoid(const VerticalSinusoidParams& p) {
       direction(sineHeading(p.length_m, p.path_amplitude_m, p.path_wavelength_m)), p.width_m);
   env.requires_flight = true;
   env.min_width_m = p.width_m;
+  env.min_headroom_m = p.height_m - p.obstacle_height_m;
   return env;
 }
 
@@ -495,6 +497,286 @@ Environment barrierTunnel(const BarrierTunnelParams& p) {
   addBox(env.mesh, Vec3(p.barrier_x_m - half_t, -half_w, 0.0),
          Vec3(p.barrier_x_m + half_t, half_w, p.barrier_height_m));
   env.requires_flight = true;
+  env.min_headroom_m = p.corridor.height_m - p.barrier_height_m;
+  return env;
+}
+
+// --- floors that are not flat ------------------------------------------------------------------
+
+namespace {
+
+/// The corridor, validated by the caller, as the base of the floor-feature generators.
+Environment baseCorridor(const CorridorParams& c, std::string name) {
+  Environment env = corridor(c);
+  env.name = std::move(name);
+  return env;
+}
+
+/// Half width of a full-width floor or ceiling feature: 0.5 m into each wall, no gap at the sides.
+double acrossHalf(const CorridorParams& c) { return 0.5 * c.width_m + 0.5; }
+
+/// Checks that [start, start + length] leaves >= 3 m at the start and at the far end.
+void requireSection(std::string_view s, std::string_view start_field, double start,
+                    std::string_view length_field, double length, double total) {
+  require(start >= 3.0 && std::isfinite(start), s, start_field, start, ">= 3");
+  require(length > 0.0 && start + length <= total - 3.0, s, length_field, length,
+          "> 0 and end >= 3 m before the far end of the corridor");
+}
+
+}  // namespace
+
+RockFieldParams rubbleFieldParams() {
+  RockFieldParams p;
+  p.spacing_m = 0.75;
+  p.min_size_m = 0.5;
+  p.max_size_m = 0.75;
+  p.min_height_m = 0.35;
+  p.max_height_m = 0.7;
+  p.max_tilt_deg = 25.0;
+  return p;
+}
+
+void RockFieldParams::validate() const {
+  corridor.validate();
+  const std::string_view s = "RockFieldParams";
+  requireSection(s, "field_start_m", field_start_m, "field_length_m", field_length_m,
+                 corridor.length_m);
+  require(spacing_m >= 0.2 && spacing_m <= 2.0, s, "spacing_m", spacing_m, "in [0.2, 2]");
+  require(min_size_m > 0.0 && min_size_m >= spacing_m - 0.35, s, "min_size_m", min_size_m,
+          "> 0 and >= spacing_m - 0.35 (gaps narrower than the vehicle)");
+  require(max_size_m >= min_size_m && max_size_m <= 1.5 * spacing_m, s, "max_size_m", max_size_m,
+          ">= min_size_m and <= 1.5 * spacing_m");
+  require(min_height_m > kMaxRollableStepM, s, "min_height_m", min_height_m,
+          "> kMaxRollableStepM (0.1 m)");
+  require(max_height_m >= min_height_m && max_height_m <= corridor.height_m - 1.2, s,
+          "max_height_m", max_height_m, ">= min_height_m and <= height_m - 1.2");
+  require(max_tilt_deg >= 0.0 && max_tilt_deg <= 30.0, s, "max_tilt_deg", max_tilt_deg,
+          "in [0, 30]");
+}
+
+void LowCeilingParams::validate() const {
+  corridor.validate();
+  const std::string_view s = "LowCeilingParams";
+  requireSection(s, "section_start_m", section_start_m, "section_length_m", section_length_m,
+                 corridor.length_m);
+  require(gap_m >= 0.45 && gap_m < kMinFlightHeadroomM, s, "gap_m", gap_m,
+          "in [0.45, kMinFlightHeadroomM = 1.0)");
+}
+
+void StepParams::validate() const {
+  corridor.validate();
+  const std::string_view s = "StepParams";
+  require(step_length_m >= 1.0, s, "step_length_m", step_length_m, ">= 1");
+  requireSection(s, "step_start_m", step_start_m, "step_length_m", step_length_m,
+                 corridor.length_m);
+  require(step_height_m >= 0.02 && step_height_m <= corridor.height_m - 1.5, s, "step_height_m",
+          step_height_m, "in [0.02, height_m - 1.5]");
+}
+
+void RampParams::validate() const {
+  corridor.validate();
+  const std::string_view s = "RampParams";
+  require(slope_deg >= 2.0 && slope_deg <= 60.0, s, "slope_deg", slope_deg, "in [2, 60]");
+  require(rise_m >= 0.1 && rise_m <= corridor.height_m - 1.5, s, "rise_m", rise_m,
+          "in [0.1, height_m - 1.5]");
+  requireSection(s, "ramp_start_m", ramp_start_m, "rise_m", rise_m / std::tan(deg2rad(slope_deg)),
+                 corridor.length_m);
+}
+
+void GravelBumpsParams::validate() const {
+  corridor.validate();
+  const std::string_view s = "GravelBumpsParams";
+  requireSection(s, "patch_start_m", patch_start_m, "patch_length_m", patch_length_m,
+                 corridor.length_m);
+  require(min_bump_height_m > 0.0, s, "min_bump_height_m", min_bump_height_m, "> 0");
+  require(max_bump_height_m >= min_bump_height_m && max_bump_height_m <= 0.5 * kMaxRollableStepM,
+          s, "max_bump_height_m", max_bump_height_m,
+          ">= min_bump_height_m and <= kMaxRollableStepM / 2 (0.05 m)");
+  require(min_bump_radius_m >= 1.25 * max_bump_height_m, s, "min_bump_radius_m",
+          min_bump_radius_m, ">= 1.25 * max_bump_height_m");
+  require(max_bump_radius_m >= min_bump_radius_m && max_bump_radius_m <= 1.0, s,
+          "max_bump_radius_m", max_bump_radius_m, ">= min_bump_radius_m and <= 1");
+  require(bumps_per_m2 >= 0.0 && bumps_per_m2 <= 200.0, s, "bumps_per_m2", bumps_per_m2,
+          "in [0, 200]");
+  require(mesh_resolution_m >= 0.01 && mesh_resolution_m <= 0.2, s, "mesh_resolution_m",
+          mesh_resolution_m, "in [0.01, 0.2]");
+}
+
+void VerticalShaftParams::validate() const {
+  const std::string_view s = "VerticalShaftParams";
+  require(width_m >= 1.0 && width_m <= 20.0, s, "width_m", width_m, "in [1, 20]");
+  require(lower_length_m >= 3.0 && lower_length_m <= 500.0, s, "lower_length_m", lower_length_m,
+          "in [3, 500]");
+  require(lower_height_m >= 1.5 && lower_height_m <= 100.0, s, "lower_height_m", lower_height_m,
+          "in [1.5, 100]");
+  require(shaft_length_m >= 1.0 && shaft_length_m <= 20.0, s, "shaft_length_m", shaft_length_m,
+          "in [1, 20]");
+  require(upper_floor_m >= lower_height_m + 0.5 && upper_floor_m <= 200.0, s, "upper_floor_m",
+          upper_floor_m, ">= lower_height_m + 0.5 and <= 200");
+  require(upper_height_m >= 1.5 && upper_height_m <= 100.0, s, "upper_height_m", upper_height_m,
+          "in [1.5, 100]");
+  require(upper_length_m >= 3.0 && upper_length_m <= 500.0, s, "upper_length_m", upper_length_m,
+          "in [3, 500]");
+}
+
+Environment rockField(const RockFieldParams& p) {
+  p.validate();
+  Environment env = baseCorridor(p.corridor, "rock_field");
+  std::mt19937_64 rng(p.seed);
+  const double half_w = 0.5 * p.corridor.width_m;
+  const int nx = std::max(1, static_cast<int>(std::round(p.field_length_m / p.spacing_m)));
+  const int ny = static_cast<int>(std::ceil(2.0 * half_w / p.spacing_m)) + 1;
+  const double jitter = 0.1 * p.spacing_m;
+  const double tilt = deg2rad(p.max_tilt_deg);
+  auto between = [&](double lo, double hi) { return lo + (hi - lo) * uniform01(rng); };
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      // Cell centres from wall to wall; the outer rows reach into the walls.
+      const double x = p.field_start_m + (i + 0.5) * p.field_length_m / nx;
+      const double y = -half_w + 2.0 * half_w * j / std::max(1, ny - 1);
+      const Vec3 half(0.5 * between(p.min_size_m, p.max_size_m),
+                      0.5 * between(p.min_size_m, p.max_size_m), 0.0);
+      const double top = between(p.min_height_m, p.max_height_m);
+      const double yaw = between(-std::numbers::pi, std::numbers::pi);
+      const double roll = between(-tilt, tilt);
+      const double pitch = between(-tilt, tilt);
+      const double dx = between(-jitter, jitter);
+      const double dy = between(-jitter, jitter);
+      Transform3 T = Transform3::Identity();
+      T.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
+                    Eigen::AngleAxisd(roll, Vec3::UnitX()))
+                       .toRotationMatrix();
+      // Vertical half extent so that, tilted, the block spans from 5 cm under the floor to `top`:
+      // the extent of a unit half-height along z is |R(2,2)|, the footprint adds the rest.
+      const auto& R = T.linear();
+      const double foot = std::abs(R(2, 0)) * half.x() + std::abs(R(2, 1)) * half.y();
+      const double span = 0.5 * (top + 0.05);
+      Vec3 he = half;
+      he.z() = std::max(0.02, (span - foot) / std::max(0.2, std::abs(R(2, 2))));
+      const double extent = foot + std::abs(R(2, 2)) * he.z();
+      T.translation() = Vec3(x + dx, y + dy, top - extent);
+      addOrientedBox(env.mesh, T, he);
+    }
+  }
+  env.requires_flight = true;
+  env.min_headroom_m = p.corridor.height_m - p.max_height_m;
+  return env;
+}
+
+Environment lowCeiling(const LowCeilingParams& p) {
+  p.validate();
+  Environment env = baseCorridor(p.corridor, "low_ceiling");
+  const double half = acrossHalf(p.corridor);
+  addBox(env.mesh, Vec3(p.section_start_m, -half, p.gap_m),
+         Vec3(p.section_start_m + p.section_length_m, half, p.corridor.height_m));
+  env.requires_rolling = true;
+  env.min_headroom_m = p.gap_m;
+  return env;
+}
+
+Environment stepUpDown(const StepParams& p) {
+  p.validate();
+  Environment env = baseCorridor(p.corridor, "step_up_down");
+  const double half = acrossHalf(p.corridor);
+  addBox(env.mesh, Vec3(p.step_start_m, -half, 0.0),
+         Vec3(p.step_start_m + p.step_length_m, half, p.step_height_m));
+  env.requires_flight = p.step_height_m > kMaxRollableStepM;
+  env.min_headroom_m = p.corridor.height_m - p.step_height_m;
+  return env;
+}
+
+Environment ramp(const RampParams& p) {
+  p.validate();
+  Environment env = baseCorridor(p.corridor, "ramp");
+  const double half = acrossHalf(p.corridor);
+  const double top_x = p.ramp_start_m + p.rise_m / std::tan(deg2rad(p.slope_deg));
+  const double end_x = p.corridor.length_m + 0.5;  // into the end wall
+  detail::addPrismY(env.mesh,
+                    {{p.ramp_start_m, 0.0}, {end_x, 0.0}, {end_x, p.rise_m}, {top_x, p.rise_m}},
+                    -half, half);
+  env.requires_flight = p.slope_deg > kMaxRollableSlopeDeg;
+  env.min_headroom_m = p.corridor.height_m - p.rise_m;
+  return env;
+}
+
+Environment gravelBumps(const GravelBumpsParams& p) {
+  p.validate();
+  Environment env = baseCorridor(p.corridor, "gravel_bumps");
+  std::mt19937_64 rng(p.seed);
+  const double half = 0.5 * p.corridor.width_m;
+  const double area = p.patch_length_m * p.corridor.width_m;
+  const auto count = static_cast<int>(std::round(p.bumps_per_m2 * area));
+  struct Bump {
+    Vec2 c;
+    double a;       // base radius
+    double h;       // height
+    double sphere;  // radius of the sphere the cap is cut from
+  };
+  std::vector<Bump> bumps;
+  for (int k = 0; k < count; ++k) {
+    Bump b;
+    const double a_max = p.max_bump_radius_m;
+    b.a = p.min_bump_radius_m + (a_max - p.min_bump_radius_m) * uniform01(rng);
+    b.h = p.min_bump_height_m + (p.max_bump_height_m - p.min_bump_height_m) * uniform01(rng);
+    // Whole caps inside the patch, so its border stays at z = 0.
+    const double x = p.patch_start_m + b.a + (p.patch_length_m - 2.0 * b.a) * uniform01(rng);
+    const double y = -half + 2.0 * half * uniform01(rng);
+    b.c = Vec2(x, y);
+    b.sphere = (b.a * b.a + b.h * b.h) / (2.0 * b.h);
+    bumps.push_back(b);
+  }
+  const Eigen::AlignedBox2d box(Vec2(p.patch_start_m, -half - 0.5),
+                                Vec2(p.patch_start_m + p.patch_length_m, half + 0.5));
+  // Bumps bucketed by x in strips of the largest diameter: a sample only tests its neighbours.
+  const double strip = 2.0 * p.max_bump_radius_m;
+  const auto strips = static_cast<std::size_t>(std::ceil(p.patch_length_m / strip)) + 1;
+  std::vector<std::vector<const Bump*>> by_strip(strips);
+  for (const Bump& b : bumps) {
+    const auto k = static_cast<std::size_t>((b.c.x() - p.patch_start_m) / strip);
+    by_strip[std::min(k, strips - 1)].push_back(&b);
+  }
+  detail::addHeightfield(env.mesh, box, p.mesh_resolution_m, [&](const Vec2& q) {
+    double z = 0.0;
+    const double u = (q.x() - p.patch_start_m) / strip;
+    const auto k = static_cast<std::ptrdiff_t>(std::floor(u));
+    for (std::ptrdiff_t s = k - 1; s <= k + 1; ++s) {
+      if (s < 0 || s >= static_cast<std::ptrdiff_t>(strips)) {
+        continue;
+      }
+      for (const Bump* b : by_strip[static_cast<std::size_t>(s)]) {
+        const double r2 = (q - b->c).squaredNorm();
+        if (r2 < b->a * b->a) {
+          z = std::max(z, b->h - b->sphere + std::sqrt(b->sphere * b->sphere - r2));
+        }
+      }
+    }
+    return z;
+  });
+  env.min_headroom_m = p.corridor.height_m - p.max_bump_height_m;
+  return env;
+}
+
+Environment verticalShaft(const VerticalShaftParams& p) {
+  p.validate();
+  const double hw = 0.5 * p.width_m;
+  const double shaft_x0 = p.lower_length_m;
+  const double shaft_x1 = shaft_x0 + p.shaft_length_m;
+  const double end_x = shaft_x1 + p.upper_length_m;
+  const double top = p.upper_floor_m + p.upper_height_m;
+  Environment env;
+  env.name = "vertical_shaft";
+  env.mesh = detail::boxSpace({
+      Eigen::AlignedBox3d(Vec3(0.0, -hw, 0.0), Vec3(shaft_x1, hw, p.lower_height_m)),
+      Eigen::AlignedBox3d(Vec3(shaft_x0, -hw, 0.0), Vec3(shaft_x1, hw, top)),
+      Eigen::AlignedBox3d(Vec3(shaft_x0, -hw, p.upper_floor_m), Vec3(end_x, hw, top)),
+  });
+  env.ceiling_height_m = top;
+  env.start_position = startAt({kStartOffset, 0.0});
+  env.success = endRegion(env.mesh, {end_x, 0.0}, {1.0, 0.0}, p.width_m);
+  env.success.z_min = p.upper_floor_m;
+  env.requires_flight = true;
+  env.min_width_m = p.width_m;
+  env.min_headroom_m = std::min(p.lower_height_m, p.upper_height_m);
   return env;
 }
 
@@ -566,6 +848,30 @@ const std::vector<Builtin>& builtins() {
                    return dustyTunnel(p);
                  }});
     t.push_back({"barrier_tunnel", [](std::uint64_t) { return barrierTunnel({}); }});
+    t.push_back({"rubble_field", [](std::uint64_t seed) {
+                   RockFieldParams p = rubbleFieldParams();
+                   p.seed = seed;
+                   return rockField(p);
+                 }});
+    t.push_back({"low_ceiling", [](std::uint64_t) { return lowCeiling({}); }});
+    t.push_back({"step_up_down", [](std::uint64_t) { return stepUpDown({}); }});
+    t.push_back({"vertical_shaft", [](std::uint64_t) { return verticalShaft({}); }});
+    t.push_back({"rock_field", [](std::uint64_t seed) {
+                   RockFieldParams p;
+                   p.seed = seed;
+                   return rockField(p);
+                 }});
+    t.push_back({"steep_ramp", [](std::uint64_t) { return ramp({}); }});
+    t.push_back({"gentle_ramp", [](std::uint64_t) {
+                   RampParams p;
+                   p.slope_deg = 9.0;
+                   return ramp(p);
+                 }});
+    t.push_back({"gravel_bumps", [](std::uint64_t seed) {
+                   GravelBumpsParams p;
+                   p.seed = seed;
+                   return gravelBumps(p);
+                 }});
     return t;
   }();
   return table;
@@ -617,6 +923,46 @@ std::optional<double> groundHeight(const Environment& env, const World& world, c
     z = z_hit - 1e-4F;
   }
   return std::nullopt;
+}
+
+}  // namespace burrow::sim
+
+namespace burrow::sim {
+
+namespace {
+
+/// First face along +-z from `p` within `range` whose normal points against the ray (a floor
+/// seen from above, a ceiling seen from below); faces the ray leaves through are passed.
+std::optional<double> firstFacing(const World& world, const Vec3& p, double range, float dir) {
+  if (!(range > 0.0) || !p.allFinite()) {
+    return std::nullopt;
+  }
+  const Vec3f ray(0.0F, 0.0F, dir);
+  auto z = static_cast<float>(p.z());
+  const auto z_stop = static_cast<float>(p.z() + dir * range);
+  for (int guard = 0; guard < 64 && dir * (z_stop - z) > 0.0F; ++guard) {
+    const Vec3f origin(static_cast<float>(p.x()), static_cast<float>(p.y()), z);
+    const auto hit = world.intersect(origin, ray, dir * (z_stop - z));
+    if (!hit) {
+      return std::nullopt;
+    }
+    const float z_hit = z + dir * hit->distance;
+    if (hit->normal.z() * dir < 0.0F) {
+      return static_cast<double>(z_hit);
+    }
+    z = z_hit + dir * 1e-4F;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<double> groundHeightBelow(const World& world, const Vec3& p, double max_drop) {
+  return firstFacing(world, p, max_drop, -1.0F);
+}
+
+std::optional<double> ceilingHeightAbove(const World& world, const Vec3& p, double max_rise) {
+  return firstFacing(world, p, max_rise, 1.0F);
 }
 
 }  // namespace burrow::sim

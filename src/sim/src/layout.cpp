@@ -1,6 +1,7 @@
 #include "layout.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -445,6 +446,149 @@ TriangleMesh enclosure(const Eigen::AlignedBox2d& box, double height) {
   addQuad(mesh, c10, c10 + up, c11 + up, c11);
   addQuad(mesh, c11, c11 + up, c01 + up, c01);
   addQuad(mesh, c01, c01 + up, c00 + up, c00);
+  return mesh;
+}
+
+void addHeightfield(TriangleMesh& mesh, const Eigen::AlignedBox2d& box, double resolution,
+                    const std::function<double(const Vec2&)>& height) {
+  const Vec2 size = box.sizes();
+  const int nx = std::max(1, static_cast<int>(std::ceil(size.x() / resolution)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(size.y() / resolution)));
+  const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+  auto index = [&](int i, int j) { return base + static_cast<std::uint32_t>(j * (nx + 1) + i); };
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const Vec2 xy(box.min().x() + size.x() * i / nx, box.min().y() + size.y() * j / ny);
+      const double z = std::max(0.0, height(xy));
+      mesh.vertices.emplace_back(static_cast<float>(xy.x()), static_cast<float>(xy.y()),
+                                 static_cast<float>(z));
+    }
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      // Counter-clockwise seen from above: normal up.
+      mesh.triangles.push_back({index(i, j), index(i + 1, j), index(i + 1, j + 1)});
+      mesh.triangles.push_back({index(i, j), index(i + 1, j + 1), index(i, j + 1)});
+    }
+  }
+  // Sides: each boundary edge of the top down to z = 0, and the bottom, facing out.
+  auto bottomOf = [&](std::uint32_t top) {
+    Vec3f v = mesh.vertices[top];
+    v.z() = 0.0F;
+    mesh.vertices.push_back(v);
+    return static_cast<std::uint32_t>(mesh.vertices.size() - 1);
+  };
+  std::vector<std::uint32_t> ring;  // boundary vertices counter-clockwise seen from above
+  for (int i = 0; i < nx; ++i) ring.push_back(index(i, 0));
+  for (int j = 0; j < ny; ++j) ring.push_back(index(nx, j));
+  for (int i = nx; i > 0; --i) ring.push_back(index(i, ny));
+  for (int j = ny; j > 0; --j) ring.push_back(index(0, j));
+  std::vector<std::uint32_t> low;
+  low.reserve(ring.size());
+  for (const auto v : ring) low.push_back(bottomOf(v));
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const std::size_t k1 = (k + 1) % ring.size();
+    // Walking counter-clockwise, the outside is on the right: a-b on the bottom, then up.
+    mesh.triangles.push_back({low[k], low[k1], ring[k1]});
+    mesh.triangles.push_back({low[k], ring[k1], ring[k]});
+  }
+  const Vec3 lo(box.min().x(), box.min().y(), 0.0);
+  const Vec3 hi(box.max().x(), box.max().y(), 0.0);
+  addQuad(mesh, lo, Vec3(lo.x(), hi.y(), 0.0), hi, Vec3(hi.x(), lo.y(), 0.0));  // facing down
+}
+
+void addPrismY(TriangleMesh& mesh, std::vector<Vec2> profile_xz, double y0, double y1) {
+  // Orient the profile counter-clockwise in (x, z); seen from -y that is clockwise, so the cap at
+  // y0 (facing -y) lists the vertices in reverse.
+  double area = 0.0;
+  for (std::size_t i = 0; i < profile_xz.size(); ++i) {
+    area += cross2(profile_xz[i], profile_xz[(i + 1) % profile_xz.size()]);
+  }
+  if (area < 0.0) {
+    std::reverse(profile_xz.begin(), profile_xz.end());
+  }
+  const std::size_t n = profile_xz.size();
+  const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+  for (const double y : {y0, y1}) {
+    for (const Vec2& q : profile_xz) {
+      mesh.vertices.emplace_back(static_cast<float>(q.x()), static_cast<float>(y),
+                                 static_cast<float>(q.y()));
+    }
+  }
+  const auto a = [&](std::size_t i) { return base + static_cast<std::uint32_t>(i % n); };
+  const auto b = [&](std::size_t i) { return base + static_cast<std::uint32_t>(n + i % n); };
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    // (x, z) counter-clockwise has normal -y under (x, y, z): (e_x, 0, e_z) x (f_x, 0, f_z).
+    mesh.triangles.push_back({a(0), a(i), a(i + 1)});
+    mesh.triangles.push_back({b(0), b(i + 1), b(i)});
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    mesh.triangles.push_back({a(i), b(i), b(i + 1)});
+    mesh.triangles.push_back({a(i), b(i + 1), a(i + 1)});
+  }
+}
+
+TriangleMesh boxSpace(const std::vector<Eigen::AlignedBox3d>& free_boxes) {
+  std::array<std::vector<double>, 3> cuts;
+  for (const auto& b : free_boxes) {
+    for (int d = 0; d < 3; ++d) {
+      cuts[d].push_back(b.min()[d]);
+      cuts[d].push_back(b.max()[d]);
+    }
+  }
+  for (auto& c : cuts) {
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+  }
+  const std::array<int, 3> n{static_cast<int>(cuts[0].size()) - 1,
+                             static_cast<int>(cuts[1].size()) - 1,
+                             static_cast<int>(cuts[2].size()) - 1};
+  auto isFree = [&](int i, int j, int k) {
+    if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) {
+      return false;
+    }
+    const Vec3 c(0.5 * (cuts[0][i] + cuts[0][i + 1]), 0.5 * (cuts[1][j] + cuts[1][j + 1]),
+                 0.5 * (cuts[2][k] + cuts[2][k + 1]));
+    return std::any_of(free_boxes.begin(), free_boxes.end(),
+                       [&](const Eigen::AlignedBox3d& b) { return b.contains(c); });
+  };
+  TriangleMesh mesh;
+  for (int k = 0; k < n[2]; ++k) {
+    for (int j = 0; j < n[1]; ++j) {
+      for (int i = 0; i < n[0]; ++i) {
+        if (!isFree(i, j, k)) {
+          continue;
+        }
+        const Vec3 lo(cuts[0][i], cuts[1][j], cuts[2][k]);
+        const Vec3 hi(cuts[0][i + 1], cuts[1][j + 1], cuts[2][k + 1]);
+        // Each face towards a solid neighbour, facing into this free cell.
+        if (!isFree(i, j, k - 1)) {  // floor, facing up
+          addQuad(mesh, lo, {hi.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), lo.z()},
+                  {lo.x(), hi.y(), lo.z()});
+        }
+        if (!isFree(i, j, k + 1)) {  // ceiling, facing down
+          addQuad(mesh, {lo.x(), lo.y(), hi.z()}, {lo.x(), hi.y(), hi.z()}, hi,
+                  {hi.x(), lo.y(), hi.z()});
+        }
+        if (!isFree(i - 1, j, k)) {  // facing +x
+          addQuad(mesh, lo, {lo.x(), hi.y(), lo.z()}, {lo.x(), hi.y(), hi.z()},
+                  {lo.x(), lo.y(), hi.z()});
+        }
+        if (!isFree(i + 1, j, k)) {  // facing -x
+          addQuad(mesh, {hi.x(), lo.y(), lo.z()}, {hi.x(), lo.y(), hi.z()}, hi,
+                  {hi.x(), hi.y(), lo.z()});
+        }
+        if (!isFree(i, j - 1, k)) {  // facing +y
+          addQuad(mesh, lo, {lo.x(), lo.y(), hi.z()}, {hi.x(), lo.y(), hi.z()},
+                  {hi.x(), lo.y(), lo.z()});
+        }
+        if (!isFree(i, j + 1, k)) {  // facing -y
+          addQuad(mesh, {lo.x(), hi.y(), lo.z()}, {hi.x(), hi.y(), lo.z()}, hi,
+                  {lo.x(), hi.y(), hi.z()});
+        }
+      }
+    }
+  }
   return mesh;
 }
 

@@ -2,6 +2,7 @@
 // Internal: 2D free-space layouts and their extrusion into wall meshes (see environments.hpp).
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "burrow/core/types.hpp"
@@ -70,6 +71,21 @@ TriangleMesh extrudeWalls(const std::vector<Loop>& loops, const WallOptions& opt
 /// Floor (z = 0, facing up), ceiling (z = height, facing down) and four side walls (facing in)
 /// over `box`.
 TriangleMesh enclosure(const Eigen::AlignedBox2d& box, double height);
+
+/// Adds a closed solid over the x-y `box` from z = 0 up to `height(x, y)` (clamped to >= 0),
+/// sampled every ~`resolution` [m]: a heightfield top facing up, four side walls and a bottom
+/// facing out.
+void addHeightfield(TriangleMesh& mesh, const Eigen::AlignedBox2d& box, double resolution,
+                    const std::function<double(const Vec2&)>& height);
+
+/// Adds a closed prism: the convex polygon `profile_xz` (x, z vertices, either orientation)
+/// extruded along y from `y0` to `y1` (> y0), faces outward.
+void addPrismY(TriangleMesh& mesh, std::vector<Vec2> profile_xz, double y0, double y1);
+
+/// The boundary of a union of axis-aligned boxes of free space, faces towards the free space.
+/// The boxes are cut on the grid of all their bounds, so shared edges use identical vertices and
+/// no ray from inside escapes.
+TriangleMesh boxSpace(const std::vector<Eigen::AlignedBox3d>& free_boxes);
 
 /// Smooth value noise in [-1, 1] (two octaves), correlation length ~ `feature_size`.
 double valueNoise(const Vec3& p, double feature_size, std::uint64_t seed);

@@ -95,7 +95,24 @@ bool reachable(const Environment& env, const World& world, double z, double radi
   return false;
 }
 
-TEST_P(BuiltinTest, PassableOnTheGroundUnlessFlightIsRequired) {
+// Flat floors only: with raised floors and low ceilings a search at one height says nothing;
+// floor_environments_test searches on the ground below and in 3D for every built-in.
+class FlatFloorTest : public ::testing::TestWithParam<std::string> {};
+
+std::vector<std::string> flatFloorNames() {
+  const std::vector<std::string> floors{"rubble_field", "low_ceiling", "step_up_down",
+                                        "vertical_shaft", "rock_field", "steep_ramp",
+                                        "gentle_ramp", "gravel_bumps"};
+  std::vector<std::string> names;
+  for (const auto& n : builtinEnvironmentNames()) {
+    if (std::find(floors.begin(), floors.end(), n) == floors.end()) {
+      names.push_back(n);
+    }
+  }
+  return names;
+}
+
+TEST_P(FlatFloorTest, PassableOnTheGroundUnlessFlightIsRequired) {
   const auto env = makeBuiltinEnvironment(GetParam(), 7);
   ASSERT_TRUE(env.has_value());
   const World world(env->mesh);
@@ -103,22 +120,28 @@ TEST_P(BuiltinTest, PassableOnTheGroundUnlessFlightIsRequired) {
   EXPECT_EQ(reachable(*env, world, env->start_position.z(), 0.35), !env->requires_flight);
 }
 
+std::string paramName(const ::testing::TestParamInfo<std::string>& param) {
+  std::string name = param.param;
+  for (char& c : name) {
+    c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  }
+  return name;
+}
+
 INSTANTIATE_TEST_SUITE_P(Suite, BuiltinTest, ::testing::ValuesIn(builtinEnvironmentNames()),
-                         [](const ::testing::TestParamInfo<std::string>& param) {
-                           std::string name = param.param;
-                           for (char& c : name) {
-                             c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-                           }
-                           return name;
-                         });
+                         paramName);
+INSTANTIATE_TEST_SUITE_P(Suite, FlatFloorTest, ::testing::ValuesIn(flatFloorNames()), paramName);
 
 TEST(EnvironmentsTest, NamesCoverTheSuite) {
   const auto names = builtinEnvironmentNames();
-  EXPECT_EQ(names.size(), 18U);
-  for (const char* n : {"corridor_0.8", "corridor_1.2", "corridor_2", "corridor_4", "corner_30",
-                        "corner_60", "corner_90", "corner_120", "curve_r2", "curve_r4",
-                        "sinusoid_maze", "vertical_sinusoid", "t_junction", "y_junction",
-                        "multi_path", "rough_tunnel", "dusty_tunnel", "barrier_tunnel"}) {
+  EXPECT_EQ(names.size(), 26U);
+  for (const char* n : {"corridor_0.8", "corridor_1.2", "corridor_2",   "corridor_4",
+                        "corner_30",    "corner_60",    "corner_90",    "corner_120",
+                        "curve_r2",     "curve_r4",     "sinusoid_maze", "vertical_sinusoid",
+                        "t_junction",   "y_junction",   "multi_path",   "rough_tunnel",
+                        "dusty_tunnel", "barrier_tunnel", "rubble_field", "low_ceiling",
+                        "step_up_down", "vertical_shaft", "rock_field", "steep_ramp",
+                        "gentle_ramp",  "gravel_bumps"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   }
   const auto unknown = makeBuiltinEnvironment("moon_base");

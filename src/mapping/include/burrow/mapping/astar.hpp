@@ -13,6 +13,12 @@
 /// x (unknown_cost_factor for unknown nodes under UnknownPolicy::Penalised); steps are 1, sqrt(2)
 /// or sqrt(3) cells. The heuristic is the obstacle-free 26-connected distance to the goal cell
 /// times ground_cost, which is admissible and consistent because every factor is >= 1.
+///
+/// Optionally a TraversabilityLayer (x-y grid in the frame of the voxel grid) gives the terrain
+/// under each ground node (issue 5 "Planner use"): Easy costs as before, Difficult costs
+/// difficult_cost_factor times more, Untraversable is closed to rolling (the node is an Air node:
+/// the path flies there), Unknown (or outside the layer) follows unknown_terrain_policy. Without a
+/// layer the planner is exactly the one above.
 
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +28,7 @@
 
 #include "burrow/core/modes.hpp"
 #include "burrow/core/types.hpp"
+#include "burrow/mapping/traversability_layer.hpp"
 #include "burrow/mapping/voxel_grid3.hpp"
 
 namespace burrow {
@@ -61,7 +68,21 @@ struct AStarParams {
   double body_height_m{0.2};  ///< height of the collision cylinder above the node centre [m], >= 0
   UnknownPolicy unknown_policy{UnknownPolicy::Penalised};
   double unknown_cost_factor{2.0};  ///< cost multiplier of unknown nodes under Penalised, >= 1
+  /// True: an unknown cell resting on a support is a ground node like a free one. False: only
+  /// cells observed free are ground nodes; unknown ones are air nodes (nobody rolls through space
+  /// never seen: the unobserved interior of a wall, above its occupied face, is no road).
+  bool unknown_ground{true};
   std::size_t max_expansions{0};    ///< expansions before ExpansionLimit; 0 = unlimited
+
+  /// @name Terrain (only with a TraversabilityLayer)
+  ///@{
+  /// Cost multiplier of a ground node over Difficult terrain, >= 1.
+  double difficult_cost_factor{3.0};
+  /// Ground nodes over Unknown terrain (no data, or outside the layer): Free = as Easy, Occupied =
+  /// closed to rolling (Air, like Untraversable), Penalised = x unknown_terrain_cost_factor.
+  UnknownPolicy unknown_terrain_policy{UnknownPolicy::Free};
+  double unknown_terrain_cost_factor{1.5};  ///< >= 1, under unknown_terrain_policy = Penalised
+  ///@}
 
   /// @throws ConfigError naming the bad field and its value.
   void validate() const;
@@ -88,10 +109,17 @@ struct PathResult {
 /// @throws nothing; `params` is assumed valid.
 [[nodiscard]] NodeClass classifyNode(const VoxelGrid3& grid, const AStarParams& params,
                                      const Index3& cell);
+/// As above, with the terrain layer: a node that rests on a support over Untraversable terrain
+/// (or Unknown terrain under unknown_terrain_policy = Occupied) is Air.
+[[nodiscard]] NodeClass classifyNode(const VoxelGrid3& grid, const TraversabilityLayer& terrain,
+                                     const AStarParams& params, const Index3& cell);
 
-/// Cost per metre of entering a traversable node with occupancy `occupancy` and class `node_class`.
+/// Cost per metre of entering a traversable node with occupancy `occupancy` and class
+/// `node_class`; for a Ground node, `terrain` is the class of the layer cell below it (Easy when
+/// there is no layer). A Ground node over Untraversable terrain costs +infinity (it cannot exist).
 [[nodiscard]] double nodeCostPerMetre(const AStarParams& params, Occupancy occupancy,
-                                      NodeClass node_class);
+                                      NodeClass node_class,
+                                      Traversability terrain = Traversability::Easy);
 
 /// A* with a 4-ary heap (lazy deletion of stale entries) and nodes classified the first time they
 /// are reached. Keeps its scratch memory (8 bytes per cell) between calls, so planning at the
@@ -110,13 +138,22 @@ class AStarPlanner {
   /// occupied one; the goal must be traversable.
   [[nodiscard]] PathResult plan(const VoxelGrid3& grid, const Vec3& start, const Vec3& goal);
 
+  /// As above, with ground-node costs from `terrain` (same frame as `grid`, any resolution and
+  /// extent; each voxel column takes the layer cell containing its centre). Costs one lookup per
+  /// voxel column of the grid per call on top of the search.
+  [[nodiscard]] PathResult plan(const VoxelGrid3& grid, const TraversabilityLayer& terrain,
+                                const Vec3& start, const Vec3& goal);
+
   [[nodiscard]] const AStarParams& params() const { return params_; }
 
  private:
+  PathResult search(const VoxelGrid3& grid, const TraversabilityLayer* terrain, const Vec3& start,
+                    const Vec3& goal);
+
   // 8 bytes each: the search touches millions of them.
   struct Cell {
     float g;             // cost to reach (the reported cost is re-summed in double)
-    std::uint32_t meta;  // stamp << 8 | parent direction << 3 | closed << 2 | node class
+    std::uint32_t meta;  // stamp << 9 | parent direction << 4 | closed << 3 | node kind
   };
   struct HeapEntry {
     std::uint64_t key;  // bits of f = g + h (>= 0, so they order as integers), then ~bits of g
@@ -132,6 +169,10 @@ class AStarPlanner {
 /// @throws ConfigError if `params` is invalid.
 [[nodiscard]] PathResult planPath(const VoxelGrid3& grid, const Vec3& start, const Vec3& goal,
                                   const AStarParams& params = {});
+/// One-shot AStarPlanner::plan with a terrain layer. Thread safe.
+[[nodiscard]] PathResult planPath(const VoxelGrid3& grid, const TraversabilityLayer& terrain,
+                                  const Vec3& start, const Vec3& goal,
+                                  const AStarParams& params = {});
 
 /// The thesis's Algorithm (appendix "A* Path Planning Algorithm") as written: every iteration
 /// scans all unchecked nodes for the least cost-to-reach + cost-to-go, then every node for a
@@ -140,6 +181,10 @@ class AStarPlanner {
 /// heuristic as planPath, so its cost is equal (its path may differ between equal-cost ties).
 /// @throws ConfigError if `params` is invalid.
 [[nodiscard]] PathResult planPathAppendix(const VoxelGrid3& grid, const Vec3& start,
+                                          const Vec3& goal, const AStarParams& params = {});
+/// The appendix algorithm on the graph with a terrain layer (the oracle of plan(grid, terrain, ...)).
+[[nodiscard]] PathResult planPathAppendix(const VoxelGrid3& grid,
+                                          const TraversabilityLayer& terrain, const Vec3& start,
                                           const Vec3& goal, const AStarParams& params = {});
 
 /// The point `lookahead_m` along a found path from its first node (thesis §3.3.4: the waypoint

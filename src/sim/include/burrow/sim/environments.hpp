@@ -50,11 +50,32 @@ struct Environment {
                                       ///< body height above the floor (kStartHeight)
   double start_yaw_rad{0.0};          ///< [rad]
   Region success;                     ///< reaching it ends the run successfully
-  double ceiling_height_m{3.0};       ///< floor to ceiling [m] (the floor is z = 0)
-  std::vector<DustVolume> dust;       ///< empty for a clear environment
-  bool requires_flight{false};        ///< true when rolling alone cannot reach `success`
-  double min_width_m{0.0};            ///< narrowest free width along the route [m]
+  /// World z of the highest ceiling, the top of the free space [m]. The floor at the start is
+  /// z = 0; where the floor is raised (steps, ramps, an upper gallery) the headroom at a point is
+  /// ceiling_height_m - groundHeight(...) or less, never more. Every free point has z below it.
+  double ceiling_height_m{3.0};
+  std::vector<DustVolume> dust;  ///< empty for a clear environment
+  /// True when rolling alone cannot reach `success` (a barrier, a step, a slope or rocks the
+  /// wheels cannot climb, judged against kMaxRollableStepM / kMaxRollableSlopeDeg).
+  bool requires_flight{false};
+  /// True when flying alone cannot reach `success`: somewhere along the route the headroom
+  /// (`min_headroom_m`) is below kMinFlightHeadroomM, so the vehicle must land and roll.
+  bool requires_rolling{false};
+  double min_width_m{0.0};  ///< narrowest free width along the route [m]
+  /// Smallest floor-to-ceiling gap along the route [m] (over a floor obstacle: from its top).
+  double min_headroom_m{0.0};
 };
+
+/// Highest step the wheels are assumed to climb [m]: half the default wheel radius (0.2 m, see
+/// burrow::sim::KinematicParams). Generators set `requires_flight` against it.
+inline constexpr double kMaxRollableStepM = 0.1;
+/// Steepest slope the vehicle is assumed to roll up [deg] (the terrain module's default
+/// `vehicle.max_roll_slope_deg`).
+inline constexpr double kMaxRollableSlopeDeg = 20.0;
+/// Smallest headroom in which the vehicle can fly [m]: the vertical state machine's 0.5 m minimum
+/// ground clearance plus its 0.5 m ceiling margin, and the hybrid client's 1.0 m minimum top
+/// clearance for a take-off. Generators set `requires_rolling` against it.
+inline constexpr double kMinFlightHeadroomM = 1.0;
 
 /// Height of the start position above the floor [m].
 inline constexpr double kStartHeight = 0.6;
@@ -182,6 +203,90 @@ struct BarrierTunnelParams {
   void validate() const;            ///< @throws ConfigError
 };
 
+/// A straight tunnel whose floor carries a patch of seeded blocks (random size, height, yaw and
+/// tilt, sunk into the floor) on a jittered grid across the full width: too high to roll over and
+/// too close together to roll between, flyable above. Flat floor before and after.
+/// Built-ins `rock_field` (defaults) and `rubble_field` (larger, taller blocks). requires_flight.
+struct RockFieldParams {
+  CorridorParams corridor{2.5, 20.0, 3.0};
+  double field_start_m{7.0};     ///< x where the patch begins [m] (>= 3)
+  double field_length_m{5.0};    ///< along x [m] (> 0; the patch ends >= 3 m before the end)
+  double spacing_m{0.5};         ///< grid pitch of the blocks [m] (in [0.2, 2])
+  double min_size_m{0.3};        ///< smallest footprint edge [m] (>= spacing - 0.35)
+  double max_size_m{0.45};       ///< largest footprint edge [m] (>= min_size, <= 1.5 spacing)
+  double min_height_m{0.15};     ///< lowest block top above the floor [m] (> kMaxRollableStepM)
+  double max_height_m{0.3};      ///< highest block top [m] (>= min, <= height - 1.2)
+  double max_tilt_deg{15.0};     ///< roll and pitch up to this [deg] (in [0, 30])
+  std::uint64_t seed{1};         ///< sizes, jitter and orientations
+  void validate() const;         ///< @throws ConfigError
+};
+
+/// A straight tunnel with a section whose ceiling drops to `gap_m` above the floor: too low to fly
+/// (below kMinFlightHeadroomM), high enough to roll. Ceiling normal before and after.
+/// requires_rolling.
+struct LowCeilingParams {
+  CorridorParams corridor{2.5, 20.0, 2.5};
+  double section_start_m{7.0};   ///< x where the low section begins [m] (>= 3)
+  double section_length_m{5.0};  ///< [m] (> 0; ends >= 3 m before the end)
+  double gap_m{0.6};             ///< floor to the low ceiling [m] (in [0.45, kMinFlightHeadroomM))
+  void validate() const;         ///< @throws ConfigError
+};
+
+/// A straight tunnel whose floor steps up by `step_height_m` (a full-width block), continues and
+/// steps down again. requires_flight when the step exceeds kMaxRollableStepM.
+struct StepParams {
+  CorridorParams corridor{2.5, 20.0, 3.0};
+  double step_start_m{7.0};    ///< x of the step up [m] (>= 3)
+  double step_length_m{6.0};   ///< raised floor length, step up to step down [m] (>= 1; the step
+                               ///< down >= 3 m before the end)
+  double step_height_m{0.4};   ///< [m] (in [0.02, height - 1.5])
+  void validate() const;       ///< @throws ConfigError
+};
+
+/// A straight tunnel whose floor ramps up at `slope_deg` by `rise_m` to a raised level that runs to
+/// the end. Built-ins `steep_ramp` (35 deg, requires_flight) and `gentle_ramp` (9 deg, rollable);
+/// requires_flight when the slope exceeds kMaxRollableSlopeDeg.
+struct RampParams {
+  CorridorParams corridor{2.5, 20.0, 3.5};
+  double ramp_start_m{6.0};  ///< x of the foot of the ramp [m] (>= 3)
+  double slope_deg{35.0};    ///< [deg] (in [2, 60])
+  double rise_m{1.0};        ///< [m] (in [0.1, height - 1.5]; the top >= 3 m before the end)
+  void validate() const;     ///< @throws ConfigError
+};
+
+/// A straight tunnel with a patch of small seeded bumps (spherical caps, the floor is their
+/// maximum) on a heightfield mesh: rough but rollable ("difficult" terrain).
+struct GravelBumpsParams {
+  CorridorParams corridor{2.5, 20.0, 2.5};
+  double patch_start_m{7.0};         ///< [m] (>= 3)
+  double patch_length_m{5.0};        ///< [m] (> 0; ends >= 3 m before the end)
+  double min_bump_height_m{0.02};    ///< [m] (> 0)
+  double max_bump_height_m{0.04};    ///< [m] (>= min, <= kMaxRollableStepM / 2)
+  double min_bump_radius_m{0.06};    ///< base radius [m] (>= 1.25 * max_bump_height)
+  double max_bump_radius_m{0.12};    ///< [m] (>= min, <= 1)
+  double bumps_per_m2{40.0};         ///< [1/m^2] (in [0, 200])
+  double mesh_resolution_m{0.02};    ///< heightfield spacing [m] (in [0.01, 0.2])
+  std::uint64_t seed{1};             ///< bump positions and sizes
+  void validate() const;             ///< @throws ConfigError
+};
+
+/// Two levels: a lower tunnel along +x ending in a vertical shaft that rises to an upper gallery
+/// continuing along +x beyond the shaft. Success is at the end of the upper gallery (the region
+/// has z_min = upper_floor_m); only flight reaches it (requires_flight). The mesh is the boundary
+/// of a union of axis-aligned free boxes. Use groundHeightBelow() for the floor under a point:
+/// under the gallery there is rock, not the lower tunnel, but under a point in the shaft the floor
+/// is the shaft bottom.
+struct VerticalShaftParams {
+  double width_m{2.5};           ///< of both tunnels and the shaft (y) [m] (in [1, 20])
+  double lower_length_m{10.0};   ///< start end to the shaft [m] (in [3, 500])
+  double lower_height_m{2.5};    ///< [m] (in [1.5, 100])
+  double shaft_length_m{2.5};    ///< x size of the shaft [m] (in [1, 20])
+  double upper_floor_m{5.0};     ///< z of the gallery floor [m] (>= lower_height + 0.5)
+  double upper_height_m{2.5};    ///< gallery floor to ceiling [m] (in [1.5, 100])
+  double upper_length_m{10.0};   ///< shaft to the far end of the gallery [m] (in [3, 500])
+  void validate() const;         ///< @throws ConfigError
+};
+
 /// @name Generators. Each validates its parameters (throws ConfigError) and is deterministic for a
 /// given seed.
 ///@{
@@ -195,7 +300,17 @@ Environment multiPath(const MultiPathParams& params = {});
 Environment roughTunnel(const RoughTunnelParams& params = {});
 Environment dustyTunnel(const DustyTunnelParams& params = {});
 Environment barrierTunnel(const BarrierTunnelParams& params = {});
+Environment rockField(const RockFieldParams& params = {});
+Environment lowCeiling(const LowCeilingParams& params = {});
+Environment stepUpDown(const StepParams& params = {});
+Environment ramp(const RampParams& params = {});
+Environment gravelBumps(const GravelBumpsParams& params = {});
+Environment verticalShaft(const VerticalShaftParams& params = {});
 ///@}
+
+/// Preset parameters of the built-in `rubble_field`: RockFieldParams with blocks 0.5-0.75 m wide,
+/// 0.35-0.7 m high, 0.75 m apart, tilted up to 25 deg.
+RockFieldParams rubbleFieldParams();
 
 /// Names of the built-in suite, in a stable order.
 std::vector<std::string> builtinEnvironmentNames();
@@ -207,6 +322,26 @@ std::expected<Environment, std::string> makeBuiltinEnvironment(std::string_view 
 
 /// Height of the highest surface below (x, y) seen from just under the ceiling: the floor, or the
 /// top of a floor obstacle [m]. Empty when the vertical ray misses (outside the mesh).
+/// Walks down from just under `env.ceiling_height_m`, so on a multi-level map (vertical_shaft,
+/// a gallery above a tunnel) it answers for the top level; use groundHeightBelow() there.
 std::optional<double> groundHeight(const Environment& env, const World& world, const Vec2& xy);
+
+/// Height of the highest upward-facing surface straight below `p` (the floor, a floor obstacle,
+/// a step, a ramp), casting down from `p` itself [m, world z]. Downward-facing faces (the
+/// underside of something `p` is inside) are passed through.
+/// @param p query point, world frame [m]
+/// @param max_drop only surfaces within this distance below `p` count [m] (> 0)
+/// @return the surface height, or empty when nothing faces up within `max_drop` below `p`.
+/// Thread safe (const World queries).
+std::optional<double> groundHeightBelow(const World& world, const Vec3& p, double max_drop);
+
+/// Height of the lowest downward-facing surface straight above `p` (the ceiling, a hanging
+/// obstacle), casting up from `p` [m, world z]; upward-facing faces (the top of something `p` is
+/// inside) are passed through. The headroom at a free point is
+/// ceilingHeightAbove(...) - groundHeightBelow(...); use it rather than `ceiling_height_m`
+/// (e.g. to start an aerial run half way up the passage in vertical_shaft).
+/// @param max_rise only surfaces within this distance above `p` count [m] (> 0)
+/// @return the surface height, or empty when nothing faces down within `max_rise` above `p`.
+std::optional<double> ceilingHeightAbove(const World& world, const Vec3& p, double max_rise);
 
 }  // namespace burrow::sim
