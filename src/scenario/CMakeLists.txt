@@ -5,8 +5,10 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(nlohmann_json REQUIRED)
 
 burrow_add_module(scenario
-  SOURCES src/scenario.cpp src/runner.cpp src/report.cpp
-  PUBLIC_DEPS burrow::planning burrow::sim burrow::vehicle Threads::Threads
+  SOURCES src/scenario.cpp src/runner.cpp src/hybrid_mission.cpp src/report.cpp
+  PUBLIC_DEPS burrow::planning burrow::mapping burrow::mobility burrow::terrain burrow::sim
+              burrow::vehicle
+              Threads::Threads
   PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 
 foreach(unit IN ITEMS runner report)

@@ -142,6 +142,71 @@ void readGenerator(const YamlNode& n, scenario::GeneratorParams& params) {
             n.read("barrier_height_m", p.barrier_height_m);
             n.read("barrier_thickness_m", p.barrier_thickness_m);
           },
+          [&](sim::RockFieldParams& p) {
+            n.rejectUnknownKeys({"type", "corridor", "field_start_m", "field_length_m",
+                                 "spacing_m", "min_size_m", "max_size_m", "min_height_m",
+                                 "max_height_m", "max_tilt_deg", "seed"});
+            readNestedCorridor(n, p.corridor);
+            n.read("field_start_m", p.field_start_m);
+            n.read("field_length_m", p.field_length_m);
+            n.read("spacing_m", p.spacing_m);
+            n.read("min_size_m", p.min_size_m);
+            n.read("max_size_m", p.max_size_m);
+            n.read("min_height_m", p.min_height_m);
+            n.read("max_height_m", p.max_height_m);
+            n.read("max_tilt_deg", p.max_tilt_deg);
+            n.read("seed", p.seed);
+          },
+          [&](sim::LowCeilingParams& p) {
+            n.rejectUnknownKeys({"type", "corridor", "section_start_m", "section_length_m", "gap_m"});
+            readNestedCorridor(n, p.corridor);
+            n.read("section_start_m", p.section_start_m);
+            n.read("section_length_m", p.section_length_m);
+            n.read("gap_m", p.gap_m);
+          },
+          [&](sim::StepParams& p) {
+            n.rejectUnknownKeys(
+                {"type", "corridor", "step_start_m", "step_length_m", "step_height_m"});
+            readNestedCorridor(n, p.corridor);
+            n.read("step_start_m", p.step_start_m);
+            n.read("step_length_m", p.step_length_m);
+            n.read("step_height_m", p.step_height_m);
+          },
+          [&](sim::RampParams& p) {
+            n.rejectUnknownKeys({"type", "corridor", "ramp_start_m", "slope_deg", "rise_m"});
+            readNestedCorridor(n, p.corridor);
+            n.read("ramp_start_m", p.ramp_start_m);
+            n.read("slope_deg", p.slope_deg);
+            n.read("rise_m", p.rise_m);
+          },
+          [&](sim::GravelBumpsParams& p) {
+            n.rejectUnknownKeys({"type", "corridor", "patch_start_m", "patch_length_m",
+                                 "min_bump_height_m", "max_bump_height_m", "min_bump_radius_m",
+                                 "max_bump_radius_m", "bumps_per_m2", "mesh_resolution_m",
+                                 "seed"});
+            readNestedCorridor(n, p.corridor);
+            n.read("patch_start_m", p.patch_start_m);
+            n.read("patch_length_m", p.patch_length_m);
+            n.read("min_bump_height_m", p.min_bump_height_m);
+            n.read("max_bump_height_m", p.max_bump_height_m);
+            n.read("min_bump_radius_m", p.min_bump_radius_m);
+            n.read("max_bump_radius_m", p.max_bump_radius_m);
+            n.read("bumps_per_m2", p.bumps_per_m2);
+            n.read("mesh_resolution_m", p.mesh_resolution_m);
+            n.read("seed", p.seed);
+          },
+          [&](sim::VerticalShaftParams& p) {
+            n.rejectUnknownKeys({"type", "width_m", "lower_length_m", "lower_height_m",
+                                 "shaft_length_m", "upper_floor_m", "upper_height_m",
+                                 "upper_length_m"});
+            n.read("width_m", p.width_m);
+            n.read("lower_length_m", p.lower_length_m);
+            n.read("lower_height_m", p.lower_height_m);
+            n.read("shaft_length_m", p.shaft_length_m);
+            n.read("upper_floor_m", p.upper_floor_m);
+            n.read("upper_height_m", p.upper_height_m);
+            n.read("upper_length_m", p.upper_length_m);
+          },
       },
       params);
   std::visit([&](const auto& p) { n.validate(p); }, params);
@@ -181,11 +246,11 @@ Status readStatus(const YamlNode& n, std::string_view key) {
   return s;
 }
 
-MobilityMode parseModeOrFail(const YamlNode& parent, std::string_view key,
-                             const std::string& text) {
-  auto m = parseMobilityMode(text);
+scenario::RunMode parseModeOrFail(const YamlNode& parent, std::string_view key,
+                                  const std::string& text) {
+  auto m = scenario::parseRunMode(text);
   if (!m) {
-    parent.fail(key, "expected ground or aerial", text);
+    parent.fail(key, "expected ground, aerial or hybrid", text);
   }
   return *m;
 }
@@ -249,7 +314,7 @@ void readOdometry(const YamlNode& n, sim::OdometryNoiseParams& p) {
 }
 
 void readVehicle(const YamlNode& n, scenario::VehicleSetup& v) {
-  n.rejectUnknownKeys({"body", "kinematics", "energy", "wheel_crop_margin_m"});
+  n.rejectUnknownKeys({"body", "kinematics", "energy", "wheel_crop_margin_m", "climbable_step_m"});
   if (auto b = n.optionalChild("body")) {
     b->rejectUnknownKeys(
         {"radius_m", "half_height_m", "wheel_radius_m", "wheel_width_m", "wheel_offset_y_m"});
@@ -298,6 +363,107 @@ void readVehicle(const YamlNode& n, scenario::VehicleSetup& v) {
   if (v.wheel_crop_margin_m < 0.0) {
     n.fail("wheel_crop_margin_m", "must be >= 0", std::to_string(v.wheel_crop_margin_m));
   }
+  n.read("climbable_step_m", v.climbable_step_m);
+  if (!(v.climbable_step_m >= 0.0 && v.climbable_step_m < 2.0 * v.body.half_height_m)) {
+    n.fail("climbable_step_m", "must be in [0, 2 * body.half_height_m)",
+           std::to_string(v.climbable_step_m));
+  }
+}
+
+void readHybrid(const YamlNode& n, scenario::HybridSetup& h) {
+  n.rejectUnknownKeys({"map", "astar", "terrain", "use_terrain", "client", "services",
+                       "replan_period_s",
+                       "map_insert_period_s", "map_insert_decimation", "grid_size_xy_m",
+                       "grid_margin_z_m", "waypoint_lookahead_m", "takeoff_lookahead_m",
+                       "landing_lookahead_m", "no_path_stuck_s"});
+  if (auto m = n.optionalChild("map")) {
+    m->rejectUnknownKeys({"resolution_m", "max_range_m", "min_range_m", "radius_m",
+                          "crop_interval_m", "max_state_gap_s", "max_jump_m"});
+    m->read("resolution_m", h.map.resolution_m);
+    m->read("max_range_m", h.map.max_range_m);
+    m->read("min_range_m", h.map.min_range_m);
+    m->read("radius_m", h.map.radius_m);
+    m->read("crop_interval_m", h.map.crop_interval_m);
+    m->read("max_state_gap_s", h.map.max_state_gap_s);
+    m->read("max_jump_m", h.map.max_jump_m);
+  }
+  if (auto a = n.optionalChild("astar")) {
+    a->rejectUnknownKeys({"ground_cost", "air_cost_factor", "wheel_height_m", "clearance_m",
+                          "body_height_m", "unknown_policy", "unknown_cost_factor",
+                          "unknown_ground", "max_expansions"});
+    a->read("unknown_ground", h.astar.unknown_ground);
+    a->read("ground_cost", h.astar.ground_cost);
+    a->read("air_cost_factor", h.astar.air_cost_factor);
+    a->read("wheel_height_m", h.astar.wheel_height_m);
+    a->read("clearance_m", h.astar.clearance_m);
+    a->read("body_height_m", h.astar.body_height_m);
+    a->readEnum("unknown_policy", h.astar.unknown_policy, parseUnknownPolicy,
+                "free, occupied, penalised");
+    a->read("unknown_cost_factor", h.astar.unknown_cost_factor);
+    std::uint64_t max_expansions = h.astar.max_expansions;
+    a->read("max_expansions", max_expansions);
+    h.astar.max_expansions = static_cast<std::size_t>(max_expansions);
+  }
+  n.read("use_terrain", h.use_terrain);
+  if (auto t = n.optionalChild("terrain")) {
+    t->rejectUnknownKeys({"resolution_m", "min_dz_m", "max_dz_m", "window_half_size_m",
+                          "max_scans", "max_points", "inflate_untraversable_m"});
+    t->read("resolution_m", h.terrain.analysis.resolution_m);
+    t->read("min_dz_m", h.terrain.min_dz_m);
+    t->read("max_dz_m", h.terrain.max_dz_m);
+    t->read("window_half_size_m", h.terrain.window_half_size_m);
+    std::uint64_t scans = h.terrain.max_scans;
+    std::uint64_t points = h.terrain.max_points;
+    t->read("max_scans", scans);
+    t->read("max_points", points);
+    h.terrain.max_scans = static_cast<std::size_t>(scans);
+    h.terrain.max_points = static_cast<std::size_t>(points);
+    t->read("inflate_untraversable_m", h.terrain.inflate_untraversable_m);
+    try {
+      h.terrain.validate();
+    } catch (const std::exception& e) {
+      t->failValidation(e);
+    }
+  }
+  if (auto c = n.optionalChild("client")) {
+    c->rejectUnknownKeys({"min_takeoff_top_clearance_m", "max_ground_variance_m2",
+                          "land_on_unknown_ground", "stay_airborne_height_m", "takeoff_height_m"});
+    c->read("min_takeoff_top_clearance_m", h.client.min_takeoff_top_clearance_m);
+    c->read("max_ground_variance_m2", h.client.max_ground_variance_m2);
+    c->read("land_on_unknown_ground", h.client.land_on_unknown_ground);
+    c->read("stay_airborne_height_m", h.client.stay_airborne_height_m);
+    if (c->has("takeoff_height_m")) {
+      double v = 0.0;
+      c->read("takeoff_height_m", v);
+      h.client.takeoff_height_m = v;
+    }
+  }
+  if (auto s = n.optionalChild("services")) {
+    s->rejectUnknownKeys({"takeoff_height_m", "takeoff_tolerance_m", "land_speed_mps",
+                          "landing_filter_alpha", "landed_clearance_m", "fly_to_tolerance_m",
+                          "drive_to_tolerance_m"});
+    s->read("takeoff_height_m", h.services.takeoff_height_m);
+    s->read("takeoff_tolerance_m", h.services.takeoff_tolerance_m);
+    s->read("land_speed_mps", h.services.land_speed_mps);
+    s->read("landing_filter_alpha", h.services.landing_filter_alpha);
+    s->read("landed_clearance_m", h.services.landed_clearance_m);
+    s->read("fly_to_tolerance_m", h.services.fly_to_tolerance_m);
+    s->read("drive_to_tolerance_m", h.services.drive_to_tolerance_m);
+  }
+  n.read("replan_period_s", h.replan_period_s);
+  n.read("map_insert_period_s", h.map_insert_period_s);
+  n.read("map_insert_decimation", h.map_insert_decimation);
+  n.read("grid_size_xy_m", h.grid_size_xy_m);
+  n.read("grid_margin_z_m", h.grid_margin_z_m);
+  n.read("waypoint_lookahead_m", h.waypoint_lookahead_m);
+  n.read("takeoff_lookahead_m", h.takeoff_lookahead_m);
+  n.read("landing_lookahead_m", h.landing_lookahead_m);
+  n.read("no_path_stuck_s", h.no_path_stuck_s);
+  try {
+    h.validate();
+  } catch (const std::exception& e) {
+    n.failValidation(e);
+  }
 }
 
 }  // namespace
@@ -311,11 +477,12 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
     n.rejectUnknownKeys({"name",  "enabled",  "builtin",  "generator",        "meshes",
                          "seed",  "start",    "success",  "success_margin_m", "ceiling_height_m",
                          "modes", "expected", "goal",     "timeout_s",        "stuck_time_s",
-                         "lidar", "dust",     "odometry", "planner",          "vehicle"});
+                         "lidar", "dust",     "odometry", "planner",          "vehicle",
+                         "hybrid"});
   } else {
     n.rejectUnknownKeys({"start", "success", "success_margin_m", "ceiling_height_m", "modes",
                          "expected", "goal", "timeout_s", "stuck_time_s", "lidar", "dust",
-                         "odometry", "planner", "vehicle"});
+                         "odometry", "planner", "vehicle", "hybrid"});
   }
   if (allow_source) {
     n.read("enabled", env.enabled);
@@ -437,9 +604,9 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
     } else {
       for (const auto& e : modes.elements()) {
         if (!e.isScalar()) {
-          n.fail("modes", "expected a list of ground / aerial");
+          n.fail("modes", "expected a list of ground / aerial / hybrid");
         }
-        const MobilityMode m = parseModeOrFail(n, "modes", e.scalar());
+        const scenario::RunMode m = parseModeOrFail(n, "modes", e.scalar());
         if (std::find(env.modes.begin(), env.modes.end(), m) == env.modes.end()) {
           env.modes.push_back(m);
         }
@@ -452,12 +619,12 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
       env.expected.clear();
       env.expected_default = readStatus(n, "expected");
     } else {
-      e.rejectUnknownKeys({"ground", "aerial", "default"});
+      e.rejectUnknownKeys({"ground", "aerial", "hybrid", "default"});
       if (e.has("default")) {
         env.expected_default = readStatus(e, "default");
       }
-      for (const auto mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
-        const std::string key(toString(mode));
+      for (const auto mode : scenario::kRunModes) {
+        const std::string key(scenario::toString(mode));
         if (e.has(key)) {
           env.expected[mode] = readStatus(e, key);
         }
@@ -504,6 +671,9 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
   }
   if (auto v = n.optionalChild("vehicle")) {
     readVehicle(*v, env.vehicle);
+  }
+  if (auto h = n.optionalChild("hybrid")) {
+    readHybrid(*h, env.hybrid);
   }
 }
 

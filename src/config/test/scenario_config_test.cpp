@@ -42,8 +42,8 @@ TEST(ScenarioConfig, IncludesAndDefaults) {
   EXPECT_DOUBLE_EQ(corner.stuck_time_s, 1.5);  // from the included file's defaults
   ASSERT_TRUE(corner.source.generator.has_value());
   EXPECT_EQ(scenario::generatorTypeName(*corner.source.generator), "corner");
-  EXPECT_EQ(corner.expectedIn(MobilityMode::Aerial), scenario::Status::Timeout);
-  EXPECT_EQ(corner.expectedIn(MobilityMode::Ground), scenario::Status::Successful);
+  EXPECT_EQ(corner.expectedIn(scenario::RunMode::Aerial), scenario::Status::Timeout);
+  EXPECT_EQ(corner.expectedIn(scenario::RunMode::Ground), scenario::Status::Successful);
   const auto& corridor = s.environments[0];
   EXPECT_EQ(corridor.source.kind, scenario::EnvironmentSource::Kind::Builtin);
   EXPECT_EQ(corridor.source.builtin, "corridor_2");
@@ -73,7 +73,7 @@ environments:
   const auto& e = s.environments.at(0);
   EXPECT_NEAR(*e.start_yaw_rad, 1.5707963, 1e-6);
   EXPECT_DOUBLE_EQ(*e.success->z_max, 2.0);
-  EXPECT_EQ(e.modes, std::vector<MobilityMode>{MobilityMode::Aerial});
+  EXPECT_EQ(e.modes, std::vector<scenario::RunMode>{scenario::RunMode::Aerial});
   EXPECT_EQ(*e.goal_point, Vec3(10, 0, 1));
   EXPECT_EQ(e.lidar.azimuth_steps, 900);
   EXPECT_FALSE(e.dust);
@@ -82,6 +82,52 @@ environments:
   EXPECT_EQ(e.planner.local_planner.planning_frame, Frame::GravityAlignedBody);
   EXPECT_EQ(e.planner.planner.kind, "potential_field");
   EXPECT_DOUBLE_EQ(e.vehicle.body.radius_m, 0.3);
+}
+
+TEST(ScenarioConfig, HybridModeAndSection) {
+  const auto p = writeTemp("hybrid.yaml", R"(
+environments:
+  - name: h
+    builtin: barrier_tunnel
+    modes: [ground, hybrid]
+    expected: {ground: stuck, hybrid: successful}
+    vehicle: {climbable_step_m: 0.05}
+    hybrid:
+      replan_period_s: 0.5
+      takeoff_lookahead_m: 2.5
+      map: {resolution_m: 0.25, radius_m: 12}
+      astar: {air_cost_factor: 4, unknown_policy: occupied}
+      client: {min_takeoff_top_clearance_m: 0.8, takeoff_height_m: 1.2}
+      services: {landed_clearance_m: 0.35}
+)");
+  const auto s = loadSuiteFile(p);
+  const auto& e = s.environments.at(0);
+  EXPECT_EQ(e.modes, (std::vector<scenario::RunMode>{scenario::RunMode::Ground,
+                                                     scenario::RunMode::Hybrid}));
+  EXPECT_EQ(e.expectedIn(scenario::RunMode::Hybrid), scenario::Status::Successful);
+  EXPECT_EQ(e.expectedIn(scenario::RunMode::Ground), scenario::Status::Stuck);
+  EXPECT_DOUBLE_EQ(e.vehicle.climbable_step_m, 0.05);
+  EXPECT_DOUBLE_EQ(e.hybrid.replan_period_s, 0.5);
+  EXPECT_DOUBLE_EQ(e.hybrid.takeoff_lookahead_m, 2.5);
+  EXPECT_DOUBLE_EQ(e.hybrid.map.resolution_m, 0.25);
+  EXPECT_DOUBLE_EQ(e.hybrid.map.radius_m, 12.0);
+  EXPECT_DOUBLE_EQ(e.hybrid.astar.air_cost_factor, 4.0);
+  EXPECT_EQ(e.hybrid.astar.unknown_policy, UnknownPolicy::Occupied);
+  EXPECT_DOUBLE_EQ(e.hybrid.client.min_takeoff_top_clearance_m, 0.8);
+  EXPECT_DOUBLE_EQ(*e.hybrid.client.takeoff_height_m, 1.2);
+  EXPECT_DOUBLE_EQ(e.hybrid.services.landed_clearance_m, 0.35);
+
+  const auto bad_mode = writeTemp("bad_mode.yaml", "environments:\n  - {name: a, modes: [swim]}\n");
+  EXPECT_NE(errorOf(bad_mode).find("modes"), std::string::npos);
+  EXPECT_NE(errorOf(bad_mode).find("swim"), std::string::npos);
+  const auto bad_hybrid = writeTemp(
+      "bad_hybrid.yaml", "environments:\n  - name: a\n    hybrid: {replan_period_s: -1}\n");
+  const std::string msg = errorOf(bad_hybrid);
+  EXPECT_NE(msg.find("bad_hybrid.yaml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("replan_period_s"), std::string::npos) << msg;
+  const auto bad_key = writeTemp("bad_hybrid_key.yaml",
+                                 "environments:\n  - name: a\n    hybrid: {astar: {air: 2}}\n");
+  EXPECT_NE(errorOf(bad_key).find("air"), std::string::npos);
 }
 
 TEST(ScenarioConfig, ErrorsNameFileLineAndKey) {
@@ -121,6 +167,58 @@ TEST(ScenarioConfig, RejectsBadValues) {
   check("bad_planner.yaml",
         "environments:\n  - {name: corridor_2, planner: {planner: {kind: magic}}}\n", "kind");
   check("empty.yaml", "name: nothing\n", "environments");
+}
+
+TEST(ScenarioConfig, FloorAndHybridGenerators) {
+  const auto p = writeTemp("floors.yaml", R"(
+environments:
+  - {name: r, generator: {type: rock_field, corridor: {width_m: 3}, field_length_m: 4, seed: 5,
+                          spacing_m: 0.6, min_size_m: 0.3, max_size_m: 0.5, min_height_m: 0.2,
+                          max_height_m: 0.4, max_tilt_deg: 10, field_start_m: 6}}
+  - {name: l, generator: {type: low_ceiling, gap_m: 0.65, section_start_m: 5, section_length_m: 4}}
+  - {name: s, generator: {type: step_up_down, step_height_m: 0.3, step_start_m: 6,
+                          step_length_m: 5}}
+  - {name: a, generator: {type: ramp, slope_deg: 9, rise_m: 0.8, ramp_start_m: 5}}
+  - {name: g, generator: {type: gravel_bumps, max_bump_height_m: 0.03, bumps_per_m2: 5,
+                          min_bump_height_m: 0.01, min_bump_radius_m: 0.1, max_bump_radius_m: 0.3,
+                          patch_start_m: 6, patch_length_m: 4, mesh_resolution_m: 0.05, seed: 2}}
+  - {name: v, generator: {type: vertical_shaft, upper_floor_m: 4, width_m: 2, lower_length_m: 8,
+                          lower_height_m: 2, shaft_length_m: 2, upper_height_m: 2,
+                          upper_length_m: 6}}
+)");
+  const auto s = loadSuiteFile(p);
+  ASSERT_EQ(s.environments.size(), 6U);
+  const auto params = [&](std::size_t i) { return *s.environments.at(i).source.generator; };
+  EXPECT_EQ(scenario::generatorTypeName(params(0)), "rock_field");
+  EXPECT_DOUBLE_EQ(std::get<sim::RockFieldParams>(params(0)).corridor.width_m, 3.0);
+  EXPECT_EQ(std::get<sim::RockFieldParams>(params(0)).seed, 5U);
+  EXPECT_DOUBLE_EQ(std::get<sim::LowCeilingParams>(params(1)).gap_m, 0.65);
+  EXPECT_DOUBLE_EQ(std::get<sim::StepParams>(params(2)).step_height_m, 0.3);
+  EXPECT_DOUBLE_EQ(std::get<sim::RampParams>(params(3)).slope_deg, 9.0);
+  EXPECT_DOUBLE_EQ(std::get<sim::GravelBumpsParams>(params(4)).max_bump_height_m, 0.03);
+  EXPECT_DOUBLE_EQ(std::get<sim::VerticalShaftParams>(params(5)).upper_floor_m, 4.0);
+  for (const auto& type : {"rock_field", "low_ceiling", "step_up_down", "ramp", "gravel_bumps",
+                           "vertical_shaft"}) {
+    const auto d = scenario::defaultGeneratorParams(type);
+    ASSERT_TRUE(d.has_value()) << type;
+    EXPECT_EQ(scenario::generatorTypeName(*d), type);
+  }
+  EXPECT_TRUE(scenario::generate(params(5)).requires_flight);
+  EXPECT_TRUE(scenario::generate(params(1)).requires_rolling);
+
+  const auto check = [](const std::string& name, const std::string& text,
+                        const std::string& needle) {
+    const std::string msg = errorOf(writeTemp(name, text));
+    EXPECT_NE(msg.find(needle), std::string::npos) << name << ": " << msg;
+    EXPECT_NE(msg.find(name + ":"), std::string::npos) << name << ": " << msg;
+  };
+  check("bad_gap.yaml", "environments:\n  - {name: a, generator: {type: low_ceiling, gap_m: 2}}\n",
+        "gap_m");
+  check("bad_ramp_key.yaml",
+        "environments:\n  - {name: a, generator: {type: ramp, angle_deg: 9}}\n", "angle_deg");
+  check("bad_shaft.yaml",
+        "environments:\n  - {name: a, generator: {type: vertical_shaft, upper_floor_m: 1}}\n",
+        "upper_floor_m");
 }
 
 }  // namespace

@@ -348,6 +348,11 @@ std::string resultsJson(const SuiteResult& result, const Suite& suite) {
     j["planner_cycles"] = r.planner_cycles;
     j["stuck_cycles"] = r.stuck_cycles;
     j["waiting_cycles"] = r.waiting_cycles;
+    if (r.mode == RunMode::Hybrid) {
+      j["take_offs"] = r.take_offs;
+      j["landings"] = r.landings;
+      j["replans"] = r.replans;
+    }
     j["reason"] = r.reason;
     if (r.environment) {
       const auto& reg = r.environment->success;

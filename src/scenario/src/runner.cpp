@@ -14,11 +14,16 @@
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
 #include "burrow/sim/world.hpp"
+#include "hybrid_mission.hpp"
 
 namespace burrow::scenario {
 namespace {
 
 constexpr int kFanRays = 48;
+constexpr double kSonarLift = 0.05;  // [m]
+// Below radius + this above the ground a flying vehicle (taking off, landing) uses the rolling
+// collision volume: the sphere would touch the floor it is about to leave [m].
+constexpr double kGroundEffectBand = 0.05;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Maps a target computed in the odometry frame into the world frame the vehicle model reads.
@@ -63,7 +68,8 @@ struct EnvironmentRun::Impl {
         vehicle(spec.vehicle.kinematics),
         odometry(odometryParams(spec, r.seed)),
         energy(spec.vehicle.energy),
-        rng(r.seed) {
+        rng(r.seed),
+        height_rng(deriveSeed(r.seed, "height")) {
     spec.vehicle.body.validate("vehicle.body");
     PlannerSetup setup = spec.planner;
     if (setup.local_planner.cloud.crop_boxes_body.empty()) {
@@ -74,8 +80,15 @@ struct EnvironmentRun::Impl {
     }
     T_body_sensor = setup.local_planner.cloud.T_body_sensor;
     planner = std::make_unique<LocalPlanner>(setup.local_planner, makePlanner(setup.planner));
-    planner->setMobilityMode(r.mode);
+    const MobilityMode initial =
+        r.mode == RunMode::Aerial ? MobilityMode::Aerial : MobilityMode::Ground;
+    planner->setMobilityMode(initial);
     planner->setGoal(spec.goal_point ? Goal::inOdometry(*spec.goal_point) : Goal::wallFollowing());
+    if (!(spec.vehicle.climbable_step_m >= 0.0 &&
+          spec.vehicle.climbable_step_m < 2.0 * spec.vehicle.body.half_height_m)) {
+      throw ConfigError("vehicle.climbable_step_m must be in [0, 2 * body.half_height_m) (got " +
+                        std::to_string(spec.vehicle.climbable_step_m) + ")");
+    }
 
     dt = options.dt_s;
     steps_per_scan = std::max<std::uint64_t>(
@@ -91,13 +104,40 @@ struct EnvironmentRun::Impl {
     start.position = env.start_position;
     start.yaw = env.start_yaw_rad;
     ground_z = sim::groundHeight(env, world, start.position.head<2>()).value_or(0.0);
-    if (r.mode == MobilityMode::Ground) {
+    if (r.mode != RunMode::Aerial) {
       start.position.z() = ground_z + spec.vehicle.kinematics.wheel_radius_m;
     } else if (!spec.start_position) {
-      start.position.z() = ground_z + 0.5 * (env.ceiling_height_m - ground_z);
+      // The middle of the local headroom (multi-level environments: not of the highest ceiling).
+      const double ceiling =
+          sim::ceilingHeightAbove(world, Vec3(start.position.x(), start.position.y(), ground_z + 0.05),
+                                  env.ceiling_height_m + 1.0)
+              .value_or(env.ceiling_height_m);
+      start.position.z() = ground_z + 0.5 * (ceiling - ground_z);
     }
-    vehicle.reset(start, r.mode);
-    target = holdTarget(r.mode);
+    vehicle.reset(start, initial);
+    target = holdTarget(initial);
+    if (r.mode == RunMode::Hybrid) {
+      const Eigen::AlignedBox3f box = env.mesh.bounds();
+      Vec3 goal_world;
+      if (spec.goal_point) {
+        goal_world = *spec.goal_point;
+      } else {
+        // The mid-level planner needs a point: the centre of the success region, at rolling
+        // height above the ground there (or the middle of its z range when it has one).
+        const Vec2 c = 0.5 * (env.success.min + env.success.max);
+        const double g = sim::groundHeight(env, world, c).value_or(0.0);
+        double z = g + spec.vehicle.kinematics.wheel_radius_m + 0.1;
+        if (env.success.z_min && env.success.z_max) {
+          z = 0.5 * (*env.success.z_min + *env.success.z_max);
+        } else if (env.success.z_min) {
+          z = std::max(z, *env.success.z_min + 0.1);
+        }
+        goal_world = Vec3(c.x(), c.y(), z);
+      }
+      mission = std::make_unique<HybridMission>(spec.hybrid, odometry.odomFromWorld() * goal_world,
+                                                static_cast<double>(box.min().z()),
+                                                static_cast<double>(box.max().z()));
+    }
 
     result.id = r.id;
     result.name = spec.name;
@@ -134,6 +174,9 @@ struct EnvironmentRun::Impl {
     if (auto m = odometry.measure(truth)) {
       planner->onState(*m);
       last_odom = *m;
+      if (mission) {
+        mission->onOdometry(*m);
+      }
       if (observer != nullptr) {
         observer->onOdometry(m->stamp, *m);
       }
@@ -170,18 +213,45 @@ struct EnvironmentRun::Impl {
     const auto& body = spec.vehicle.body;
     const auto sonars = body.sonarPositions();
     Clearance c;
-    c.bottom_m =
-        sim::sonarBottomClearance(world, T_world_body * sonars[0], T_world_body * sonars[1],
-                                  body.wheel_radius_m, options.clearance_sensor_range_m);
+    // The sonars sit kSonarLift above the bottom of the wheels, so they still read the floor
+    // when the wheels rest on it (a ray starting on the surface misses it).
+    const Vec3 lift(0.0, 0.0, kSonarLift);
+    c.bottom_m = sim::sonarBottomClearance(
+        world, T_world_body * (sonars[0] + lift), T_world_body * (sonars[1] + lift),
+        body.wheel_radius_m - kSonarLift, options.clearance_sensor_range_m);
     c.top_m = sim::topClearance(world, truth.position, options.clearance_sensor_range_m);
     top_clearance = c.top_m;
     bottom_clearance = c.bottom_m;
     planner->setClearance(c);
     const PointCloud cloud =
         lidar.scan(world, T_world_body * T_body_sensor, truth.stamp, env.dust, rng);
-    const PlanResult& plan = planner->onCloud(cloud);
+    std::optional<MissionCommand> cmd;
+    if (mission) {
+      const PointCloud bottom = sim::heightCloud(world, T_world_body, false, {}, height_rng);
+      bottom_points.clear();
+      for (const auto& p : bottom.points) {
+        bottom_points.push_back(p.xyz());
+      }
+      if (last_odom) {
+        mission->onBottomCloud(bottom_points, last_odom->odomFromBody());
+        // Rolling, the wheels feel the ground under the body: evidence the LIDAR (0.5 m minimum
+        // range, +-15 deg rings) never gives about the floor right under the vehicle.
+        std::optional<double> contact_z;
+        if (vehicle.mode() == MobilityMode::Ground) {
+          contact_z = last_odom->position.z() - spec.vehicle.kinematics.wheel_radius_m;
+        }
+        mission->onScan(cloud, last_odom->odomFromBody() * T_body_sensor, truth.stamp, contact_z);
+      }
+      cmd = mission->update(last_odom, c, planner->result().status, truth.stamp, bottom_points);
+      if (cmd->use_planner) {
+        planner->setGoal(cmd->goal);
+        planner->setMobilityMode(cmd->mode);
+      }
+    }
+    const PlanResult& plan =
+        (!cmd || cmd->use_planner) ? planner->onCloud(cloud) : planner->result();
     ++result.planner_cycles;
-    switch (plan.status) {
+    switch (cmd && !cmd->use_planner ? PlannerStatus::Running : plan.status) {
       case PlannerStatus::Running:
         stuck_since.reset();
         break;
@@ -196,8 +266,26 @@ struct EnvironmentRun::Impl {
         ++result.waiting_cycles;
         break;
     }
-    target = toWorld(plan.target, odometry.odomFromWorld().inverse(), odometry.yawOffset());
-    target.mobility_mode = run.mode;
+    const Transform3 T_world_odom = odometry.odomFromWorld().inverse();
+    if (cmd && !cmd->use_planner) {
+      target = toWorld(cmd->direct, T_world_odom, odometry.yawOffset());
+    } else {
+      target = toWorld(plan.target, T_world_odom, odometry.yawOffset());
+    }
+    target.mobility_mode = cmd ? cmd->mode : vehicle.mode();
+    if (mission) {
+      const auto& st = mission->stats();
+      result.take_offs = st.take_offs;
+      result.landings = st.landings;
+      result.replans = st.replans;
+      if (const auto& since = mission->stuckSince()) {
+        if (!mission_stuck_since) {
+          mission_stuck_since = since;
+        }
+      } else {
+        mission_stuck_since.reset();
+      }
+    }
     if (observer != nullptr) {
       const CycleView view{.t = truth.stamp,
                            .truth = truth,
@@ -219,12 +307,20 @@ struct EnvironmentRun::Impl {
     const auto& body = spec.vehicle.body;
     const double r = body.radius_m;
     double gap = env.ceiling_height_m - (s.position.z() + body.half_height_m);
-    if (vehicle.mode() == MobilityMode::Aerial) {
+    const double above_ground = s.position.z() - ground_z;
+    // Flying clear of the ground: the sphere. Near the ground (taking off, landing) the wheels
+    // may touch the floor, so the rolling volume applies, plus the wheels not sinking in.
+    if (vehicle.mode() == MobilityMode::Aerial && above_ground >= r + kGroundEffectBand) {
       gap = std::min(gap, world.distanceToSurface(s.position, r + 2.0) - r);
       return gap;
     }
+    if (vehicle.mode() == MobilityMode::Aerial) {
+      gap = std::min(gap, above_ground - spec.vehicle.kinematics.wheel_radius_m + 0.01);
+    }
     const auto max_range = static_cast<float>(r + 2.0);
-    for (const double dz : {-body.half_height_m, 0.0, body.half_height_m}) {
+    const double dz_low =
+        std::max(-body.half_height_m, ground_z + spec.vehicle.climbable_step_m - s.position.z());
+    for (const double dz : {dz_low, 0.0, body.half_height_m}) {
       const Vec3f origin = (s.position + Vec3(0.0, 0.0, dz)).cast<float>();
       world.castRays(origin, fan_dirs, max_range, fan_ranges);
       for (const float d : fan_ranges) {
@@ -258,6 +354,7 @@ struct EnvironmentRun::Impl {
     if (auto g = sim::groundHeight(env, world, p_before.head<2>())) {
       ground_z = *g;
     }
+    const double ground_before = ground_z;
     inputs.ground_height_m = ground_z;
     inputs.bottom_clearance_m = bottom_clearance;
     inputs.top_clearance_m = top_clearance;
@@ -274,9 +371,15 @@ struct EnvironmentRun::Impl {
     if (observer != nullptr) {
       observer->onStep(s.stamp, s, vehicle.mode());
     }
+    if (auto g = sim::groundHeight(env, world, s.position.head<2>())) {
+      ground_z = *g;
+    }
+    const double drop = ground_before - ground_z;
     const double gap = clearanceGap();
     result.min_clearance_m = std::min(result.min_clearance_m, gap);
-    if (gap < 0.0) {
+    if (vehicle.mode() == MobilityMode::Ground && drop > spec.vehicle.climbable_step_m) {
+      finish(Status::Collided, "rolled off a drop of " + std::to_string(drop) + " m");
+    } else if (gap < 0.0) {
       finish(Status::Collided,
              "collision volume within " + std::to_string(-gap) + " m of a surface");
     } else if (env.success.contains(s.position)) {
@@ -284,6 +387,9 @@ struct EnvironmentRun::Impl {
     } else if (stuck_since && s.stamp - *stuck_since >= spec.stuck_time_s) {
       finish(Status::Stuck,
              "planner stuck since t = " + std::to_string(*stuck_since) + " s: " + stuck_reason);
+    } else if (mission_stuck_since && s.stamp - *mission_stuck_since >= spec.stuck_time_s) {
+      finish(Status::Stuck, "mission stuck since t = " + std::to_string(*mission_stuck_since) +
+                                " s: " + mission->stuckReason());
     } else if (s.stamp >= spec.timeout_s - 1e-9) {
       finish(Status::Timeout, "no event within " + std::to_string(spec.timeout_s) + " s");
     } else {
@@ -302,7 +408,11 @@ struct EnvironmentRun::Impl {
   sim::OdometrySimulator odometry;
   sim::EnergyMeter energy;
   std::unique_ptr<LocalPlanner> planner;
+  std::unique_ptr<HybridMission> mission;
+  std::optional<double> mission_stuck_since;
+  std::vector<Vec3f> bottom_points;
   std::mt19937_64 rng;
+  std::mt19937_64 height_rng;
   Transform3 T_body_sensor{Transform3::Identity()};
   std::vector<Vec3f> fan_dirs;
   std::vector<float> fan_ranges;

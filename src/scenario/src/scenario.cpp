@@ -65,8 +65,10 @@ bool isTerminal(Status status) {
 }
 
 std::vector<std::string> generatorTypeNames() {
-  return {"corridor", "corner",     "curve",        "sinusoid_maze", "vertical_sinusoid",
-          "junction", "multi_path", "rough_tunnel", "dusty_tunnel",  "barrier_tunnel"};
+  return {"corridor",     "corner",       "curve",        "sinusoid_maze", "vertical_sinusoid",
+          "junction",     "multi_path",   "rough_tunnel", "dusty_tunnel",  "barrier_tunnel",
+          "rock_field",   "low_ceiling",  "step_up_down", "ramp",          "gravel_bumps",
+          "vertical_shaft"};
 }
 
 std::optional<GeneratorParams> defaultGeneratorParams(std::string_view type) {
@@ -80,6 +82,12 @@ std::optional<GeneratorParams> defaultGeneratorParams(std::string_view type) {
   if (type == "rough_tunnel") return sim::RoughTunnelParams{};
   if (type == "dusty_tunnel") return sim::DustyTunnelParams{};
   if (type == "barrier_tunnel") return sim::BarrierTunnelParams{};
+  if (type == "rock_field") return sim::RockFieldParams{};
+  if (type == "low_ceiling") return sim::LowCeilingParams{};
+  if (type == "step_up_down") return sim::StepParams{};
+  if (type == "ramp") return sim::RampParams{};
+  if (type == "gravel_bumps") return sim::GravelBumpsParams{};
+  if (type == "vertical_shaft") return sim::VerticalShaftParams{};
   return std::nullopt;
 }
 
@@ -101,11 +109,38 @@ sim::Environment generate(const GeneratorParams& params) {
           [](const sim::RoughTunnelParams& p) { return sim::roughTunnel(p); },
           [](const sim::DustyTunnelParams& p) { return sim::dustyTunnel(p); },
           [](const sim::BarrierTunnelParams& p) { return sim::barrierTunnel(p); },
+          [](const sim::RockFieldParams& p) { return sim::rockField(p); },
+          [](const sim::LowCeilingParams& p) { return sim::lowCeiling(p); },
+          [](const sim::StepParams& p) { return sim::stepUpDown(p); },
+          [](const sim::RampParams& p) { return sim::ramp(p); },
+          [](const sim::GravelBumpsParams& p) { return sim::gravelBumps(p); },
+          [](const sim::VerticalShaftParams& p) { return sim::verticalShaft(p); },
       },
       params);
 }
 
-Status ScenarioEnvironment::expectedIn(MobilityMode mode) const {
+std::string_view toString(RunMode mode) {
+  switch (mode) {
+    case RunMode::Ground:
+      return "ground";
+    case RunMode::Aerial:
+      return "aerial";
+    case RunMode::Hybrid:
+      return "hybrid";
+  }
+  return "unknown";
+}
+
+std::optional<RunMode> parseRunMode(std::string_view text) {
+  for (const RunMode m : kRunModes) {
+    if (text == toString(m)) {
+      return m;
+    }
+  }
+  return std::nullopt;
+}
+
+Status ScenarioEnvironment::expectedIn(RunMode mode) const {
   const auto it = expected.find(mode);
   return it == expected.end() ? expected_default : it->second;
 }
@@ -249,18 +284,17 @@ std::vector<PreparedRun> prepareRuns(const Suite& suite) {
       fail(spec, "duplicate environment name");
     }
     std::shared_ptr<const sim::Environment> env;
-    std::vector<MobilityMode> modes = spec.modes;
+    std::vector<RunMode> modes = spec.modes;
     if (spec.enabled) {
       env = buildEnvironment(spec, suite.seed);
       if (modes.empty()) {
-        modes = env->requires_flight
-                    ? std::vector<MobilityMode>{MobilityMode::Aerial}
-                    : std::vector<MobilityMode>{MobilityMode::Ground, MobilityMode::Aerial};
+        modes = env->requires_flight ? std::vector<RunMode>{RunMode::Aerial}
+                                     : std::vector<RunMode>{RunMode::Ground, RunMode::Aerial};
       }
     } else if (modes.empty()) {
-      modes = {MobilityMode::Ground};
+      modes = {RunMode::Ground};
     }
-    for (const MobilityMode mode : modes) {
+    for (const RunMode mode : modes) {
       PreparedRun r;
       r.id = spec.name + "/" + std::string(toString(mode));
       r.spec = &spec;

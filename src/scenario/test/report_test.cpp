@@ -25,7 +25,7 @@ TEST(Report, WritesJsonHtmlAndPngs) {
   e.source.generator = sim::CorridorParams{2.0, 6.0, 2.5};
   e.timeout_s = 3.0;
   e.lidar.azimuth_steps = 360;
-  e.modes = {MobilityMode::Ground};
+  e.modes = {RunMode::Ground};
   ScenarioEnvironment off = e;
   off.name = "off";
   off.enabled = false;

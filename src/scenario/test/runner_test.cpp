@@ -33,7 +33,7 @@ Suite suiteOf(std::vector<ScenarioEnvironment> envs, std::uint64_t seed = 3) {
   return s;
 }
 
-RunResult runSingle(const ScenarioEnvironment& env, MobilityMode mode = MobilityMode::Ground) {
+RunResult runSingle(const ScenarioEnvironment& env, RunMode mode = RunMode::Ground) {
   Suite s = suiteOf({env});
   s.environments[0].modes = {mode};
   const auto runs = prepareRuns(s);
@@ -42,7 +42,7 @@ RunResult runSingle(const ScenarioEnvironment& env, MobilityMode mode = Mobility
 }
 
 TEST(Runner, ShortCorridorIsSuccessfulInBothModes) {
-  for (const MobilityMode mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
+  for (const RunMode mode : {RunMode::Ground, RunMode::Aerial}) {
     const RunResult r = runSingle(tinyCorridor("ok"), mode);
     EXPECT_EQ(r.status, Status::Successful) << toString(mode) << ": " << r.reason;
     EXPECT_GT(r.distance_m, 2.0);
@@ -54,8 +54,8 @@ TEST(Runner, ShortCorridorIsSuccessfulInBothModes) {
 }
 
 TEST(Runner, AerialCostsMoreEnergyThanRolling) {
-  const RunResult ground = runSingle(tinyCorridor("e"), MobilityMode::Ground);
-  const RunResult aerial = runSingle(tinyCorridor("e"), MobilityMode::Aerial);
+  const RunResult ground = runSingle(tinyCorridor("e"), RunMode::Ground);
+  const RunResult aerial = runSingle(tinyCorridor("e"), RunMode::Aerial);
   ASSERT_EQ(ground.status, Status::Successful);
   ASSERT_EQ(aerial.status, Status::Successful);
   EXPECT_GT(aerial.energy_j, 3.0 * ground.energy_j);
@@ -104,7 +104,7 @@ TEST(Runner, NoEventBeforeTheTimeoutIsTimeout) {
 
 TEST(Runner, InProgressWhileStepping) {
   Suite s = suiteOf({tinyCorridor("steps")});
-  s.environments[0].modes = {MobilityMode::Ground};
+  s.environments[0].modes = {RunMode::Ground};
   const auto runs = prepareRuns(s);
   EnvironmentRun run(runs.at(0), s.sim);
   EXPECT_EQ(run.status(), Status::InProgress);
@@ -120,7 +120,7 @@ TEST(Runner, DisabledIsNotTestingAndABrokenRunIsIncomplete) {
   off.enabled = false;
   ScenarioEnvironment broken = tinyCorridor("broken");
   broken.planner.planner.kind = "no_such_planner";
-  broken.modes = {MobilityMode::Ground};
+  broken.modes = {RunMode::Ground};
   Suite s = suiteOf({off, broken});
   const auto runs = prepareRuns(s);
   ASSERT_EQ(runs.size(), 2U);
@@ -174,6 +174,62 @@ TEST(Runner, SeedsDependOnNamesNotOrder) {
   s.seed = 2;
   const auto r2 = prepareRuns(s);
   EXPECT_NE(r1.at(0).seed, r2.at(0).seed);
+}
+
+/// The thesis's hybrid test: a tunnel closed by a floor-standing barrier (only flight passes).
+ScenarioEnvironment barrierTunnel(const std::string& name) {
+  ScenarioEnvironment e;
+  e.name = name;
+  e.origin = "runner_test";
+  e.source.kind = EnvironmentSource::Kind::Generator;
+  sim::BarrierTunnelParams p;
+  p.corridor.length_m = 14.0;
+  p.barrier_x_m = 7.0;
+  e.source.generator = p;
+  e.timeout_s = 40.0;
+  e.stuck_time_s = 2.0;
+  e.success_margin_m = 1.0;
+  e.planner.planner.motion_primitives.cost.preferred_goal_angle_rad = 50.0 * 3.14159265 / 180.0;
+  e.vehicle.body.radius_m = 0.25;
+  return e;
+}
+
+TEST(Runner, HybridRollsAnOpenCorridorWithoutTakingOff) {
+  ScenarioEnvironment e = tinyCorridor("hybrid_open", 2.0, 10.0);
+  e.vehicle.body.radius_m = 0.25;
+  const RunResult hybrid = runSingle(e, RunMode::Hybrid);
+  const RunResult ground = runSingle(e, RunMode::Ground);
+  ASSERT_EQ(hybrid.status, Status::Successful) << hybrid.reason;
+  EXPECT_EQ(hybrid.take_offs, 0U);
+  EXPECT_DOUBLE_EQ(hybrid.aerial_time_s, 0.0);
+  EXPECT_GT(hybrid.replans, 0U);
+  EXPECT_LT(hybrid.energy_j, 1.5 * ground.energy_j);
+}
+
+TEST(Runner, HybridFliesOverTheBarrierAndRollsTheRest) {
+  const ScenarioEnvironment e = barrierTunnel("hybrid_barrier");
+  const RunResult hybrid = runSingle(e, RunMode::Hybrid);
+  const RunResult aerial = runSingle(e, RunMode::Aerial);
+  const RunResult ground = runSingle(e, RunMode::Ground);
+  ASSERT_EQ(hybrid.status, Status::Successful) << hybrid.reason;
+  EXPECT_GE(hybrid.take_offs, 1U);
+  EXPECT_GE(hybrid.landings, 1U);
+  EXPECT_GT(hybrid.aerial_time_s, 0.0);
+  EXPECT_LT(hybrid.aerial_time_s, hybrid.sim_time_s);
+  EXPECT_NE(ground.status, Status::Successful) << "rolling alone cannot pass the barrier";
+  ASSERT_EQ(aerial.status, Status::Successful) << aerial.reason;
+  // Rolling the first part saves energy only when the flight that follows is short: the
+  // energy comparison per environment is in docs/evaluation.md (not yet better on every one).
+  EXPECT_GT(hybrid.sim_time_s - hybrid.aerial_time_s, 2.0) << "part of the way was rolled";
+}
+
+TEST(Runner, HybridWithTooLittleHeadroomToTakeOffIsStuck) {
+  ScenarioEnvironment e = barrierTunnel("hybrid_veto");
+  e.hybrid.client.min_takeoff_top_clearance_m = 5.0;  // more than the tunnel's 3 m
+  const RunResult r = runSingle(e, RunMode::Hybrid);
+  EXPECT_EQ(r.status, Status::Stuck) << r.reason;
+  EXPECT_NE(r.reason.find("top clearance"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.take_offs, 0U);
 }
 
 TEST(Status, NamesRoundTrip) {

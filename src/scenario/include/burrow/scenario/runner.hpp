@@ -40,7 +40,7 @@ struct TrajectorySample {
 struct RunResult {
   std::string id;  ///< "<name>/<mode>"
   std::string name;
-  MobilityMode mode{MobilityMode::Ground};
+  RunMode mode{RunMode::Ground};
   std::string planner;  ///< planner kind
   Status status{Status::Incomplete};
   Status expected{Status::Successful};
@@ -60,6 +60,12 @@ struct RunResult {
   std::uint64_t planner_cycles{0};
   std::uint64_t stuck_cycles{0};
   std::uint64_t waiting_cycles{0};
+  /// @name Hybrid runs: take-offs and landings started, A* replans.
+  ///@{
+  std::uint64_t take_offs{0};
+  std::uint64_t landings{0};
+  std::uint64_t replans{0};
+  ///@}
   std::string reason;                  ///< what ended the run, in words
   std::optional<Vec3> event_position;  ///< where it collided / got stuck / timed out [m]
   std::vector<TrajectorySample> trajectory;

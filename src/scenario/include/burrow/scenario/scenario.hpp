@@ -17,8 +17,13 @@
 
 #include "burrow/core/modes.hpp"
 #include "burrow/core/types.hpp"
+#include "burrow/mapping/astar.hpp"
+#include "burrow/mapping/local_map.hpp"
+#include "burrow/mobility/hybrid_client.hpp"
+#include "burrow/mobility/mobility_services.hpp"
 #include "burrow/planning/local_planner.hpp"
 #include "burrow/planning/planner_factory.hpp"
+#include "burrow/terrain/terrain_mapper.hpp"
 #include "burrow/sim/environments.hpp"
 #include "burrow/sim/sensors.hpp"
 #include "burrow/vehicle/body.hpp"
@@ -53,14 +58,30 @@ std::optional<Status> parseStatus(std::string_view text);
 /// True for Stuck, Collided, Successful and Timeout.
 bool isTerminal(Status status);
 
+/// How a run moves: rolling only, flying only, or hybrid (roll where the ground carries the
+/// vehicle, fly where it must: the local map, the hybrid A*, the hybrid client and the mobility
+/// services decide; thesis §7.4).
+enum class RunMode : std::uint8_t { Ground, Aerial, Hybrid };
+
+/// "ground", "aerial", "hybrid".
+std::string_view toString(RunMode mode);
+/// Inverse of toString.
+std::optional<RunMode> parseRunMode(std::string_view text);
+/// Every run mode, in order.
+inline constexpr RunMode kRunModes[] = {RunMode::Ground, RunMode::Aerial, RunMode::Hybrid};
+
 /// Parameters of one of the procedural generators of burrow::sim.
 using GeneratorParams =
     std::variant<sim::CorridorParams, sim::CornerParams, sim::CurveParams, sim::SinusoidMazeParams,
                  sim::VerticalSinusoidParams, sim::JunctionParams, sim::MultiPathParams,
-                 sim::RoughTunnelParams, sim::DustyTunnelParams, sim::BarrierTunnelParams>;
+                 sim::RoughTunnelParams, sim::DustyTunnelParams, sim::BarrierTunnelParams,
+                 sim::RockFieldParams, sim::LowCeilingParams, sim::StepParams, sim::RampParams,
+                 sim::GravelBumpsParams, sim::VerticalShaftParams>;
 
-/// Generator type names ("corridor", "corner", "curve", "sinusoid_maze", "vertical_sinusoid",
-/// "junction", "multi_path", "rough_tunnel", "dusty_tunnel", "barrier_tunnel").
+/// Generator type names, in the order of GeneratorParams ("corridor", "corner", "curve",
+/// "sinusoid_maze", "vertical_sinusoid", "junction", "multi_path", "rough_tunnel", "dusty_tunnel",
+/// "barrier_tunnel", "rock_field", "low_ceiling", "step_up_down", "ramp", "gravel_bumps",
+/// "vertical_shaft").
 std::vector<std::string> generatorTypeNames();
 /// Default parameters of the generator called `type`; nullopt for an unknown name.
 std::optional<GeneratorParams> defaultGeneratorParams(std::string_view type);
@@ -100,6 +121,56 @@ struct VehicleSetup {
   /// Margin of the wheel crop boxes handed to the cloud filter when the planner's cloud section
   /// lists none [m].
   double wheel_crop_margin_m{0.05};
+  /// Rolling, the wheels climb over anything up to this height above the ground under the body
+  /// origin: the lowest collision fan of the ground mode sits this high (>= 0, < 2 *
+  /// half_height) [m]. Higher steps and rocks touch the body: a collision.
+  double climbable_step_m{0.08};
+};
+
+/// The mid-level stack of a hybrid run (thesis §3.3, §7.4): local map -> hybrid A* -> hybrid
+/// client -> mobility services -> local planner. Defaults are the thesis's where it gives them.
+struct HybridSetup {
+  LocalMapParams map{};      ///< OctoMap local map (0.2 m voxels, 15 m radius)
+  /// Air nodes cost 5x ground nodes. A node centre up to 0.3 m above its support is a ground
+  /// node (1.5 voxels): the floor often lies on a voxel boundary, and the body origin of a rolling
+  /// vehicle is r_wheel = 0.2 m above it.
+  /// Unknown cells are never ground nodes here (unknown_ground = false).
+  /// The body top of a rolling vehicle (0.35 m) lies in the node's own voxel: the cylinder
+  /// reaches 0.1 m above the node centre (a 0.6 m ceiling on a voxel boundary stays passable).
+  AStarParams astar{.wheel_height_m = 0.3, .body_height_m = 0.1, .unknown_ground = false};
+  /// Traversability of the ground from the scans (thesis ch. 8): the A* ground-node cost
+  /// (difficult costs more, untraversable is closed to rolling).
+  /// Untraversable cells grow by 0.3 m (about half the wheel track: the layer is looked up
+  /// under node centres only), so a block's flat top is no landing site.
+  terrain::TerrainMapperParams terrain{.inflate_untraversable_m = 0.3};
+  bool use_terrain{true};  ///< false: every supported node is rollable (the thesis's A*)
+  HybridClientParams client{};
+  /// Landed below 0.4 m of filtered bottom clearance: the sonars read r_wheel = 0.2 m on the
+  /// ground, and the aerial collision sphere (radius 0.25 m) must not touch the floor first.
+  /// Lands at 0.6 m/s with a faster height filter (alpha 0.6: 5 cm of lag at 10 Hz) than the
+  /// mobility services' defaults: every second in the air costs hover power.
+  MobilityServicesParams services{
+      .land_speed_mps = 0.6, .landing_filter_alpha = 0.6, .landed_clearance_m = 0.4};
+  double replan_period_s{1.0};      ///< A* runs at this period (and after each completion) [s]
+  double map_insert_period_s{0.5};  ///< a LIDAR scan goes into the map at this period [s]
+  int map_insert_decimation{2};     ///< every n-th return of a scan goes into the map (>= 1)
+  /// Returns within this horizontal radius of the body origin (and 0.5 m vertically) are the
+  /// vehicle itself (wheels, frame): kept out of the map and the terrain [m] (>= 0).
+  double self_filter_radius_m{0.45};
+  double grid_size_xy_m{20.0};      ///< x-y size of the grid exported for A*, centred on the vehicle [m]
+  double grid_margin_z_m{1.0};      ///< the grid spans floor - margin to ceiling + margin [m]
+  double waypoint_lookahead_m{1.5};  ///< the next waypoint this far along the path (§3.3.4: 1 m)
+  /// Rolling: take off when the path has an air node within this distance [m].
+  double takeoff_lookahead_m{3.0};
+  /// Flying: land only when every column under the path for this distance can be rolled on [m].
+  /// Longer than takeoff_lookahead_m: the hysteresis keeps the vehicle from landing in front of
+  /// the obstacle it took off for, or in every gap of a rubble field.
+  double landing_lookahead_m{5.0};
+  /// No path for this long: the run is Stuck [s] (> 0).
+  double no_path_stuck_s{5.0};
+
+  /// @throws ConfigError naming the bad field.
+  void validate() const;
 };
 
 /// One environment of a suite, run once per mode in `modes`.
@@ -123,9 +194,9 @@ struct ScenarioEnvironment {
   ///@}
 
   /// Modes to run; empty: ground and aerial, or aerial alone when the environment requires flight.
-  std::vector<MobilityMode> modes;
+  std::vector<RunMode> modes;
   /// Expected status per mode; a mode not listed expects `expected_default`.
-  std::map<MobilityMode, Status> expected;
+  std::map<RunMode, Status> expected;
   Status expected_default{Status::Successful};
 
   /// Goal in the world frame (= the odometry frame at the start); empty: wall following.
@@ -138,9 +209,10 @@ struct ScenarioEnvironment {
   sim::OdometryNoiseParams odometry{};  ///< noise, drift, dropouts, jumps (its seed is derived)
   PlannerSetup planner{};
   VehicleSetup vehicle{};
+  HybridSetup hybrid{};  ///< hybrid runs only
 
   /// Expected status in `mode`.
-  [[nodiscard]] Status expectedIn(MobilityMode mode) const;
+  [[nodiscard]] Status expectedIn(RunMode mode) const;
 };
 
 /// Options of the fixed-step simulation loop.
@@ -170,7 +242,7 @@ struct PreparedRun {
   std::string id;                            ///< "<name>/<mode>"
   const ScenarioEnvironment* spec{nullptr};  ///< points into the Suite, which must outlive this
   std::shared_ptr<const sim::Environment> environment;  ///< geometry with the overrides applied
-  MobilityMode mode{MobilityMode::Ground};
+  RunMode mode{RunMode::Ground};
   Status expected{Status::Successful};
   std::uint64_t seed{0};  ///< seed of the run's random streams
 };

@@ -1,0 +1,496 @@
+#include "hybrid_mission.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "burrow/core/error.hpp"
+#include "burrow/mobility/z_reference.hpp"
+
+namespace burrow::scenario {
+namespace {
+
+constexpr double kPrimitiveElevation = 15.0 * 3.14159265358979323846 / 180.0;  // §7.3 [rad]
+constexpr double kInPlaceRadius = 0.3;
+constexpr double kAirClearance = 0.3;  // climbs in place go this far above the path [m]
+constexpr double kMaxRollSlope = 15.0 * 3.14159265358979323846 / 180.0;  // landing check [rad]  // a fly to within this horizontally is vertical [m]
+
+bool isTransition(MobilityServiceMode m) {
+  return m == MobilityServiceMode::TakeOff || m == MobilityServiceMode::Land;
+}
+
+bool usesPlanner(MobilityServiceMode m) {
+  return m == MobilityServiceMode::FlyTo || m == MobilityServiceMode::FlyForward ||
+         m == MobilityServiceMode::DriveTo || m == MobilityServiceMode::DriveForward;
+}
+
+/// An air node that is air because of what the map shows (an obstacle to climb over, a drop, a
+/// shaft, ground the terrain layer closed), not merely because the floor under it was not observed
+/// yet: scanning down its column, an occupied cell comes before any unknown one, or at least five
+/// observed free cells do (a floor on a voxel boundary leaves two or three cells cleared by
+/// grazing beams above the never observed space under the floor: not a drop).
+bool knownAir(const VoxelGrid3& grid, const PathNode& n) {
+  if (n.mode != MobilityMode::Aerial) {
+    return false;
+  }
+  int free_cells = 0;
+  for (int k = 1; k <= 12; ++k) {
+    const Occupancy o = grid.at(Index3(n.cell.x(), n.cell.y(), n.cell.z() - k));
+    if (o == Occupancy::Occupied) {
+      return true;
+    }
+    if (o == Occupancy::Unknown) {
+      return free_cells >= 5;
+    }
+    ++free_cells;
+  }
+  return true;
+}
+
+/// Flying: whether the column under path node `n` can be rolled on from the ground at
+/// `ground_z` [m], `horizontal_m` away: the first occupied cell below lies within the step and
+/// slope tolerance of the current ground, or nothing but unobserved space lies under observed free
+/// cells that stay above the current ground (optimistic: the hybrid client checks the landing spot
+/// itself with the height sensor, and the rolling planner sees the floor ahead).
+bool rollableColumn(const VoxelGrid3& grid, const TraversabilityLayer* terrain, const PathNode& n,
+                    double ground_z, double horizontal_m) {
+  if (terrain != nullptr &&
+      terrain->atPoint(n.position.head<2>()) == Traversability::Untraversable) {
+    return false;
+  }
+  const double res = grid.resolution();
+  const double tolerance = 1.5 * res + std::tan(kMaxRollSlope) * horizontal_m;
+  for (int k = 1; k <= 40; ++k) {
+    const Index3 c(n.cell.x(), n.cell.y(), n.cell.z() - k);
+    const Occupancy o = grid.at(c);
+    if (o == Occupancy::Occupied) {
+      const double top = grid.center(c).z() + 0.5 * res;
+      return std::abs(top - ground_z) <= tolerance;
+    }
+    if (o == Occupancy::Unknown) {
+      return grid.center(c).z() + 0.5 * res >= ground_z - tolerance;
+    }
+  }
+  return false;
+}
+
+/// Distance along the path to the first node whose mode satisfies `pred`; infinity if none.
+template <typename Pred>
+double distanceToFirst(const std::vector<PathNode>& path, Pred pred) {
+  double d = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    d += (path[i].position - path[i - 1].position).norm();
+    if (pred(path[i])) {
+      return d;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+void HybridSetup::validate() const {
+  map.validate();
+  astar.validate();
+  terrain.validate();
+  client.validate();
+  services.validate();
+  const auto positive = [](double v, const char* field) {
+    if (!(std::isfinite(v) && v > 0.0)) {
+      throw ConfigError(std::string("hybrid.") + field + " must be > 0 (got " +
+                        std::to_string(v) + ")");
+    }
+  };
+  positive(replan_period_s, "replan_period_s");
+  positive(map_insert_period_s, "map_insert_period_s");
+  positive(grid_size_xy_m, "grid_size_xy_m");
+  positive(waypoint_lookahead_m, "waypoint_lookahead_m");
+  positive(takeoff_lookahead_m, "takeoff_lookahead_m");
+  positive(landing_lookahead_m, "landing_lookahead_m");
+  positive(no_path_stuck_s, "no_path_stuck_s");
+  if (!(std::isfinite(grid_margin_z_m) && grid_margin_z_m >= 0.0)) {
+    throw ConfigError("hybrid.grid_margin_z_m must be >= 0 (got " +
+                      std::to_string(grid_margin_z_m) + ")");
+  }
+  if (map_insert_decimation < 1) {
+    throw ConfigError("hybrid.map_insert_decimation must be >= 1 (got " +
+                      std::to_string(map_insert_decimation) + ")");
+  }
+  if (grid_size_xy_m / map.resolution_m > 2000.0) {
+    throw ConfigError("hybrid.grid_size_xy_m / map.resolution_m must be <= 2000 (got " +
+                      std::to_string(grid_size_xy_m / map.resolution_m) + ")");
+  }
+}
+
+HybridMission::HybridMission(const HybridSetup& setup, const Vec3& goal_odom, double floor_z,
+                             double ceiling_z)
+    : setup_((setup.validate(), setup)),
+      goal_odom_(goal_odom),
+      floor_z_(floor_z),
+      ceiling_z_(ceiling_z),
+      map_(setup.map),
+      terrain_(setup.terrain),
+      astar_(setup.astar),
+      client_(setup.client),
+      services_(setup.services, MobilityServiceMode::Idle) {}
+
+void HybridMission::onOdometry(const State& measured) {
+  if (map_.onState(measured)) {
+    terrain_.reset();
+    ++stats_.map_resets;
+    next_replan_t_ = measured.stamp;  // the old path lived in the forgotten map
+  }
+}
+
+void HybridMission::onScan(const PointCloud& scan_sensor, const Transform3& T_odom_sensor,
+                           double t, std::optional<double> contact_z_odom) {
+  rolling_contact_z_ = contact_z_odom;
+  if (t + 1e-9 < next_insert_t_) {
+    return;
+  }
+  next_insert_t_ = t + setup_.map_insert_period_s;
+  const auto n = scan_sensor.size();
+  scratch_.clear();
+  scratch_.reserve(n / static_cast<std::size_t>(setup_.map_insert_decimation) + 9);
+  const Eigen::Matrix3f R = T_odom_sensor.linear().cast<float>();
+  const Vec3f p0 = T_odom_sensor.translation().cast<float>();
+  const Vec3f body = body_odom_ ? body_odom_->cast<float>() : p0;
+  const auto self2 = static_cast<float>(setup_.self_filter_radius_m * setup_.self_filter_radius_m);
+  for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(setup_.map_insert_decimation)) {
+    const Vec3f p = scan_sensor.points[i].xyz();
+    if (!p.allFinite()) {
+      continue;
+    }
+    const Vec3f q = R * p + p0;
+    // Returns from the vehicle itself (wheels, frame) are neither map nor terrain.
+    if ((q - body).head<2>().squaredNorm() < self2 && std::abs(q.z() - body.z()) < 0.5F) {
+      continue;
+    }
+    scratch_.push_back(q);
+  }
+  if (setup_.use_terrain && body_odom_) {
+    terrain_.insertScan(scratch_, *body_odom_);
+  }
+  if (contact_z_odom) {
+    const double res = setup_.map.resolution_m;
+    const Vec3 c = T_odom_sensor.translation();
+    // One point in the middle of each voxel under the body (within +-0.3 m), half a voxel below
+    // the contact so a floor on a voxel boundary still supports the cells above it.
+    const auto z = static_cast<float>(*contact_z_odom - 0.5 * res);
+    const double x0 = (std::floor(c.x() / res) + 0.5) * res;
+    const double y0 = (std::floor(c.y() / res) + 0.5) * res;
+    for (int i = -1; i <= 1; ++i) {
+      for (int j = -1; j <= 1; ++j) {
+        scratch_.emplace_back(static_cast<float>(x0 + i * res), static_cast<float>(y0 + j * res),
+                              z);
+      }
+    }
+  }
+  map_.insertScan(scratch_, T_odom_sensor.translation());
+  if (!bottom_odom_.empty()) {
+    map_.insertScan(bottom_odom_, bottom_origin_);
+    bottom_odom_.clear();
+  }
+}
+
+void HybridMission::onBottomCloud(std::span<const Vec3f> points_body,
+                                  const Transform3& T_odom_body) {
+  bottom_odom_.clear();
+  const Eigen::Matrix3f R = T_odom_body.linear().cast<float>();
+  const Vec3f p0 = T_odom_body.translation().cast<float>();
+  for (const Vec3f& p : points_body) {
+    if (p.allFinite()) {
+      bottom_odom_.push_back(R * p + p0);
+    }
+  }
+  bottom_origin_ = T_odom_body.translation();
+  body_odom_ = T_odom_body.translation();
+}
+
+void HybridMission::setStuck(double t, std::string reason) {
+  if (!stuck_since_) {
+    stuck_since_ = t;
+  }
+  stuck_reason_ = std::move(reason);
+}
+
+void HybridMission::send(const ServiceRequest& request) {
+  const TransitionResult r = services_.request(request);
+  if (!r.accepted) {
+    ++stats_.refused;
+    queue_.clear();
+    return;
+  }
+  if (request.mode == MobilityServiceMode::TakeOff && r.status == TransitionStatus::Started) {
+    ++stats_.take_offs;
+  } else if (request.mode == MobilityServiceMode::Land && r.status == TransitionStatus::Started) {
+    ++stats_.landings;
+  }
+}
+
+void HybridMission::replan(const State& odom, const Clearance& clearance, double t,
+                           std::span<const Vec3f> bottom_cloud) {
+  ++stats_.replans;
+  next_replan_t_ = t + setup_.replan_period_s;
+  const double res = setup_.map.resolution_m;
+  const int nxy = std::max(3, static_cast<int>(std::ceil(setup_.grid_size_xy_m / res)));
+  const double z_lo = floor_z_ - setup_.grid_margin_z_m;
+  const double z_hi = ceiling_z_ + setup_.grid_margin_z_m;
+  const int nz = std::max(3, static_cast<int>(std::ceil((z_hi - z_lo) / res)));
+  const Vec3 center(odom.position.x(), odom.position.y(), 0.5 * (z_lo + z_hi));
+  map_.exportGrid(center, Index3(nxy, nxy, nz), grid_);
+
+  // The goal, clamped into the grid one cell inside its border, moved to the nearest
+  // traversable cell of its column when it lies in an obstacle or its inflation.
+  const Vec3 lo = grid_.origin() + Vec3::Constant(1.5 * res);
+  const Vec3 hi = grid_.origin() + grid_.dims().cast<double>() * res - Vec3::Constant(1.5 * res);
+  Vec3 goal = goal_odom_.cwiseMax(lo).cwiseMin(hi);
+  Index3 gc = grid_.cellOf(goal);
+  if (classifyNode(grid_, setup_.astar, gc) == NodeClass::Blocked) {
+    for (int dk = 1; dk < grid_.dims().z(); ++dk) {
+      bool moved = false;
+      for (const int s : {1, -1}) {
+        const Index3 c(gc.x(), gc.y(), gc.z() + s * dk);
+        if (grid_.contains(c) && classifyNode(grid_, setup_.astar, c) != NodeClass::Blocked) {
+          gc = c;
+          moved = true;
+          break;
+        }
+      }
+      if (moved) {
+        break;
+      }
+    }
+    goal = grid_.center(gc);
+  }
+
+  // Rolling, the start is the free cell right above the ground under the wheels.
+  Vec3 start = odom.position;
+  if (rolling_contact_z_) {
+    for (const double k : {0.5, 1.5, 2.5}) {
+      const Vec3 s(odom.position.x(), odom.position.y(), *rolling_contact_z_ + k * res);
+      if (grid_.atPoint(s) != Occupancy::Occupied) {
+        start = s;
+        break;
+      }
+    }
+  }
+  PathResult path;
+  layer_.reset();
+  if (setup_.use_terrain) {
+    auto layer = terrain_.layer();
+    if (layer) {
+      layer_ = std::move(*layer);
+      path = astar_.plan(grid_, *layer_, start, goal);
+    } else {
+      ++stats_.terrain_failures;
+      path = astar_.plan(grid_, start, goal);
+    }
+  } else {
+    path = astar_.plan(grid_, start, goal);
+  }
+  if (!path.found() || path.path.size() < 2) {
+    if (!no_path_since_) {
+      no_path_since_ = t;
+    }
+    if (t - *no_path_since_ >= setup_.no_path_stuck_s) {
+      setStuck(*no_path_since_,
+               "hybrid A*: " + std::string(toString(path.status)) + " for " +
+                   std::to_string(t - *no_path_since_) + " s");
+    }
+    return;
+  }
+  ++stats_.paths_found;
+  no_path_since_.reset();
+
+  const MobilityMode current = mobilityModeOf(services_.mode());
+  MobilityMode next_mode = current;
+  const auto known_air = [&](const PathNode& n) { return knownAir(grid_, n); };
+  if (current == MobilityMode::Ground) {
+    const double d_air = distanceToFirst(path.path, known_air);
+    if (d_air <= setup_.takeoff_lookahead_m) {
+      next_mode = MobilityMode::Aerial;
+    }
+    // A path that leaves the ground over unobserved space and comes back on another level (the
+    // lower floor beyond a ledge, hidden under its edge) needs flight too: the rolling planner
+    // drops the points below the vehicle and would roll off the edge.
+    double d = 0.0;
+    std::optional<double> first_air;
+    const double level = path.path.front().position.z();
+    for (std::size_t i = 1; i < path.path.size() && d <= 2.0 * setup_.takeoff_lookahead_m; ++i) {
+      d += (path.path[i].position - path.path[i - 1].position).norm();
+      if (path.path[i].mode == MobilityMode::Aerial) {
+        if (!first_air) {
+          first_air = d;
+        }
+      } else if (first_air) {
+        if (*first_air <= setup_.takeoff_lookahead_m &&
+            std::abs(path.path[i].position.z() - level) > 1.25 * res) {
+          next_mode = MobilityMode::Aerial;
+        }
+        break;
+      }
+    }
+  } else {
+    const double d_air = distanceToFirst(path.path, known_air);
+    const double length = path.path.empty() ? 0.0 : [&] {
+      double l = 0.0;
+      for (std::size_t i = 1; i < path.path.size(); ++i) {
+        l += (path.path[i].position - path.path[i - 1].position).norm();
+      }
+      return l;
+    }();
+    // Land when every column along the next landing_lookahead_m can be rolled on from the ground
+    // under the vehicle: air nodes over floor nobody has seen yet (the rings do not reach the
+    // ground under a flying vehicle) do not keep it in the air; the hybrid client checks the
+    // ground under it with the height sensor.
+    bool ground_run = clearance.bottom_m.has_value();
+    if (ground_run) {
+      const double ground_z = odom.position.z() - *clearance.bottom_m;
+      double d = 0.0;
+      for (std::size_t i = 1; i < path.path.size() && d <= std::min(setup_.landing_lookahead_m, length);
+           ++i) {
+        d += (path.path[i].position - path.path[i - 1].position).norm();
+        const double horizontal = (path.path[i].position - odom.position).head<2>().norm();
+        if (!rollableColumn(grid_, layer_ ? &*layer_ : nullptr, path.path[i], ground_z,
+                            horizontal)) {
+          ground_run = false;
+          break;
+        }
+      }
+    }
+    (void)d_air;
+    if (ground_run) {
+      next_mode = MobilityMode::Ground;
+    }
+  }
+
+  auto wp = nextWaypoint(path, setup_.waypoint_lookahead_m);
+  if (!wp) {
+    return;
+  }
+  bool vertical = false;
+  if (next_mode == MobilityMode::Aerial) {
+    // The primitives climb or sink at most 15 deg; the 26-connected path may rise at 45 deg and
+    // straight up a shaft. A height change the primitives cannot make by the waypoint is flown
+    // first, in place (a fly to straight up or down, which update() commands directly).
+    double d = 0.0;
+    double z_hi = odom.position.z();
+    double z_lo = odom.position.z();
+    for (std::size_t i = 1; i < path.path.size() && d <= setup_.takeoff_lookahead_m; ++i) {
+      d += (path.path[i].position - path.path[i - 1].position).norm();
+      z_hi = std::max(z_hi, path.path[i].position.z() + kAirClearance);
+      if (d <= setup_.waypoint_lookahead_m) {
+        z_lo = std::min(z_lo, path.path[i].position.z());
+      }
+    }
+    const double horizontal = (wp->position - odom.position).head<2>().norm();
+    const double reachable = std::tan(kPrimitiveElevation) * horizontal + 0.5 * res;
+    double z_target = wp->position.z();
+    if (z_hi - odom.position.z() > reachable) {
+      z_target = z_hi;
+    } else if (odom.position.z() - z_lo > reachable) {
+      z_target = z_lo;
+    }
+    if (std::abs(z_target - wp->position.z()) > 1e-9) {
+      // Straight up or down only as far as the column around the vehicle is free (the shaft may
+      // start a little ahead, under the tunnel's ceiling).
+      const double margin = setup_.astar.clearance_m + res;
+      const Index3 c0 = grid_.cellOf(odom.position);
+      const int r = static_cast<int>(std::ceil(setup_.astar.clearance_m / res));
+      const int dir = z_target > odom.position.z() ? 1 : -1;
+      const int steps = static_cast<int>(std::ceil(std::abs(z_target - odom.position.z()) / res));
+      for (int k = 1; k <= steps + r; ++k) {
+        bool blocked = false;
+        for (int i = -r; i <= r && !blocked; ++i) {
+          for (int j = -r; j <= r && !blocked; ++j) {
+            blocked = grid_.at(Index3(c0.x() + i, c0.y() + j, c0.z() + dir * k)) ==
+                      Occupancy::Occupied;
+          }
+        }
+        if (blocked) {
+          const double limit = grid_.center(Index3(c0.x(), c0.y(), c0.z() + dir * k)).z() -
+                               dir * (0.5 * res + margin);
+          z_target = dir > 0 ? std::min(z_target, limit) : std::max(z_target, limit);
+          break;
+        }
+      }
+      if (std::abs(z_target - odom.position.z()) > 0.5 * res) {
+        wp->position = Vec3(odom.position.x(), odom.position.y(), z_target);
+        vertical = true;
+      }
+    }
+  }
+  const HybridPlan plan = client_.plan(Waypoint{odom.position, current},
+                                       Waypoint{wp->position, next_mode}, clearance, bottom_cloud);
+  if (plan.status == HybridStatus::Stuck) {
+    setStuck(t, "hybrid client: " + plan.reason);
+    return;
+  }
+  stuck_since_.reset();
+  queue_.assign(plan.requests.begin(), plan.requests.end());
+  vertical_fly_to_ = vertical;
+  if (!queue_.empty()) {
+    const ServiceRequest first = queue_.front();
+    queue_.pop_front();
+    send(first);
+  }
+}
+
+MissionCommand HybridMission::update(const std::optional<State>& odom, const Clearance& clearance,
+                                     PlannerStatus planner_status, double t,
+                                     std::span<const Vec3f> bottom_cloud) {
+  MissionCommand cmd;
+  if (!odom) {
+    cmd.direct.mobility_mode = MobilityMode::Ground;
+    cmd.direct.xy_control = ControlMode::Velocity;
+    cmd.direct.z_control = ControlMode::Velocity;
+    cmd.direct.xy_frame = Frame::GravityAlignedBody;
+    return cmd;
+  }
+  ServiceOutput out = services_.update(*odom, clearance, planner_status, t);
+  const bool completed = out.event != ServiceEvent::None;
+  if ((out.event == ServiceEvent::TakeOffComplete || out.event == ServiceEvent::Landed) &&
+      !queue_.empty()) {
+    const ServiceRequest next = queue_.front();
+    queue_.pop_front();
+    send(next);
+    out = services_.update(*odom, clearance, planner_status, t);
+  }
+  const MobilityServiceMode mode = services_.mode();
+  const bool planner_stuck = planner_status == PlannerStatus::Stuck && usesPlanner(mode);
+  if (!isTransition(mode) && (t + 1e-9 >= next_replan_t_ || completed || planner_stuck)) {
+    replan(*odom, clearance, t, bottom_cloud);
+    out = services_.update(*odom, clearance, planner_status, t);
+  }
+
+  cmd.mode = out.mobility_mode;
+  const ServiceRequest& active = services_.activeRequest();
+  const bool vertical_fly_to =
+      vertical_fly_to_ && services_.mode() == MobilityServiceMode::FlyTo &&
+      (active.target.head<2>() - odom->position.head<2>()).norm() < kInPlaceRadius;
+  if (usesPlanner(services_.mode()) && !vertical_fly_to) {
+    cmd.use_planner = true;
+    cmd.goal = out.goal;
+    return cmd;
+  }
+  // Idle / Hover / Take off / Land: the mode's goal is a setpoint in place.
+  PositionTarget& d = cmd.direct;
+  d.stamp = t;
+  d.mobility_mode = out.mobility_mode;
+  d.xy_frame = Frame::Odometry;
+  d.xy_control = ControlMode::Position;
+  d.position = out.goal.frame == Frame::Odometry ? out.goal.position : odom->position;
+  d.yaw = out.yaw_rad.value_or(odom->yaw);
+  d.z_frame = ZFrame::Odometry;
+  if (out.z.control == ControlMode::Velocity) {
+    d.z_control = ControlMode::Velocity;
+    d.velocity.z() = out.z.velocity_mps;
+    d.position.z() = odom->position.z();
+  } else {
+    d.z_control = ControlMode::Position;
+    d.position.z() = zInOdometry(out.z, odom->position.z(), clearance);
+  }
+  return cmd;
+}
+
+}  // namespace burrow::scenario

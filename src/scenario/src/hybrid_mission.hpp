@@ -1,0 +1,108 @@
+#pragma once
+// The mid-level stack of a hybrid run (private to burrow::scenario): local map, hybrid A*, the
+// hybrid client and the mobility services, wired as the thesis's nodes are (§3.3, §7.4).
+
+#include <deque>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "burrow/core/goal.hpp"
+#include "burrow/core/position_target.hpp"
+#include "burrow/core/state.hpp"
+#include "burrow/mapping/astar.hpp"
+#include "burrow/mapping/local_map.hpp"
+#include "burrow/mapping/traversability_layer.hpp"
+#include "burrow/mapping/voxel_grid3.hpp"
+#include "burrow/mobility/hybrid_client.hpp"
+#include "burrow/mobility/mobility_services.hpp"
+#include "burrow/scenario/scenario.hpp"
+#include "burrow/terrain/terrain_mapper.hpp"
+
+namespace burrow::scenario {
+
+/// What the vehicle does this cycle.
+struct MissionCommand {
+  /// True: the local planner plans towards `goal` in `mode` (Fly to, Drive to, the forward
+  /// modes). False: `direct` goes straight to the controller (Idle, Hover, Take off, Land: motion
+  /// in place that the primitives, at most 15 deg of elevation, cannot express).
+  bool use_planner{false};
+  Goal goal{};
+  MobilityMode mode{MobilityMode::Ground};
+  PositionTarget direct{};  ///< odometry frame
+};
+
+/// Counters for the run's result.
+struct MissionStats {
+  std::uint64_t replans{0};
+  std::uint64_t paths_found{0};
+  std::uint64_t take_offs{0};
+  std::uint64_t landings{0};
+  std::uint64_t refused{0};  ///< service requests the transition table refused
+  std::uint64_t map_resets{0};
+  std::uint64_t terrain_failures{0};  ///< analyses that failed (planned without the layer)
+};
+
+class HybridMission {
+ public:
+  /// @param goal_odom mission goal in the odometry frame [m]
+  /// @param floor_z, ceiling_z vertical extent of the environment [m] (grid bounds)
+  HybridMission(const HybridSetup& setup, const Vec3& goal_odom, double floor_z, double ceiling_z);
+
+  /// Every odometry measurement (dropouts and jumps reset the map).
+  void onOdometry(const State& measured);
+  /// Every LIDAR scan; inserted into the map at map_insert_period_s.
+  /// @param contact_z_odom rolling: z of the ground under the wheels (odometry frame [m]); the
+  ///        footprint goes into the map as ground
+  void onScan(const PointCloud& scan_sensor, const Transform3& T_odom_sensor, double t,
+              std::optional<double> contact_z_odom = std::nullopt);
+  /// The downward height sensor's cloud (body frame) with the body pose: inserted with the scans,
+  /// it shows the ground right under a flying vehicle that the LIDAR's rings never see.
+  void onBottomCloud(std::span<const Vec3f> points_body, const Transform3& T_odom_body);
+
+  /// One cycle at the planner rate.
+  /// @param odom latest odometry state; empty when none yet
+  /// @param bottom_cloud downward height-sensor cloud, gravity aligned (roughness before landing)
+  MissionCommand update(const std::optional<State>& odom, const Clearance& clearance,
+                        PlannerStatus planner_status, double t, std::span<const Vec3f> bottom_cloud);
+
+  /// Set while the mission cannot go on (no path, take-off vetoed): since when and why.
+  [[nodiscard]] const std::optional<double>& stuckSince() const { return stuck_since_; }
+  [[nodiscard]] const std::string& stuckReason() const { return stuck_reason_; }
+  [[nodiscard]] MobilityServiceMode serviceMode() const { return services_.mode(); }
+  [[nodiscard]] const MissionStats& stats() const { return stats_; }
+
+ private:
+  void replan(const State& odom, const Clearance& clearance, double t,
+              std::span<const Vec3f> bottom_cloud);
+  void send(const ServiceRequest& request);
+  void setStuck(double t, std::string reason);
+
+  HybridSetup setup_;
+  Vec3 goal_odom_;
+  double floor_z_;
+  double ceiling_z_;
+  LocalMap map_;
+  terrain::TerrainMapper terrain_;
+  AStarPlanner astar_;
+  HybridClient client_;
+  MobilityServices services_;
+  VoxelGrid3 grid_;
+  std::optional<TraversabilityLayer> layer_;  ///< of the last replan
+  std::deque<ServiceRequest> queue_;
+  double next_insert_t_{0.0};
+  double next_replan_t_{0.0};
+  std::uint64_t last_reset_count_{0};
+  std::optional<double> rolling_contact_z_;
+  bool vertical_fly_to_{false};  ///< the last plan asked for a climb / descent in place
+  std::optional<double> stuck_since_;
+  std::optional<double> no_path_since_;
+  std::string stuck_reason_;
+  MissionStats stats_;
+  std::vector<Vec3f> scratch_;
+  std::vector<Vec3f> bottom_odom_;
+  Vec3 bottom_origin_{Vec3::Zero()};
+  std::optional<Vec3> body_odom_;
+};
+
+}  // namespace burrow::scenario
