@@ -50,15 +50,16 @@ foreach(module IN LISTS BURROW_MODULES)
   endif()
 endforeach()
 
+# The ROS adapter comes before the apps: `burrow replay` and `burrow sim --record` use it.
+if(BURROW_BUILD_ROS AND EXISTS ${PROJECT_SOURCE_DIR}/ros/CMakeLists.txt)
+  add_subdirectory(ros)
+endif()
 if(BURROW_BUILD_APPS AND TARGET burrow::config AND EXISTS ${PROJECT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
 if(BURROW_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
-endif()
-if(BURROW_BUILD_ROS AND EXISTS ${PROJECT_SOURCE_DIR}/ros/CMakeLists.txt)
-  add_subdirectory(ros)
 endif()
 
 # --- install + package config -------------------------------------------------

@@ -15,4 +15,10 @@ if(TARGET burrow::scenario AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/burrow/sim_com
   target_link_libraries(burrow PRIVATE burrow::scenario)
   target_compile_definitions(burrow PRIVATE BURROW_HAS_SIM=1)
 endif()
+# `burrow replay` and `burrow sim --record` need the ROS adapter (librosbag); only when it is built.
+if(TARGET burrow::ros AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/burrow/replay_command.cpp)
+  target_sources(burrow PRIVATE burrow/replay_command.cpp)
+  target_link_libraries(burrow PRIVATE burrow::ros nlohmann_json::nlohmann_json)
+  target_compile_definitions(burrow PRIVATE BURROW_HAS_ROS=1)
+endif()
 install(TARGETS burrow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

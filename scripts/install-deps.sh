@@ -13,7 +13,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
 )
 if [[ "${BURROW_WITH_ROS:-0}" == "1" ]]; then
-  packages+=(ros-core-dev libroscpp-dev librosbag-dev ros-message-generation python3-rostest)
+  # ROS 1 Noetic as Debian 12 packages it (no rviz: the .rviz file needs no install).
+  packages+=(ros-core-dev libroscpp-dev librosbag-dev ros-message-generation python3-rostest
+    libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+    libvisualization-msgs-dev libstd-srvs-dev libros-rosgraph-msgs-dev rosbash python3-roslaunch
+    ros-std-msgs python3-rosbag
+    # rosbag's headers include the ROS 2 pluginlib/class_loader Debian builds it with
+    librcpputils-dev librcutils-dev libament-index-cpp-dev)
 fi
 
 missing=()

@@ -18,5 +18,8 @@ void registerTerrainCommand(CLI::App& app, Action& action);
 #ifdef BURROW_HAS_SIM
 void registerSimCommand(CLI::App& app, Action& action);
 #endif
+#ifdef BURROW_HAS_ROS
+void registerReplayCommand(CLI::App& app, Action& action);
+#endif
 
 }  // namespace burrow::apps

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
 #ifdef BURROW_HAS_SIM
   burrow::apps::registerSimCommand(app, action);
 #endif
+#ifdef BURROW_HAS_ROS
+  burrow::apps::registerReplayCommand(app, action);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -17,6 +18,10 @@
 #include "burrow/scenario/runner.hpp"
 #include "commands.hpp"
 
+#ifdef BURROW_HAS_ROS
+#include "burrow_ros/bag_recorder.hpp"
+#endif
+
 namespace burrow::apps {
 namespace {
 
@@ -28,7 +33,24 @@ struct SimOptions {
   std::string planner;
   std::string filter;
   bool quiet{false};
+  std::string record;  ///< bag path (ROS builds only); several runs: one bag per run
 };
+
+#ifdef BURROW_HAS_ROS
+/// The bag of one run: `record` itself for a single run, else `<stem>_<run id>.bag`.
+std::string bagPathFor(const std::string& record, const std::string& run_id, std::size_t runs) {
+  if (runs <= 1) {
+    return record;
+  }
+  std::string id = run_id;
+  std::replace_if(
+      id.begin(), id.end(),
+      [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-'; },
+      '_');
+  const std::filesystem::path p(record);
+  return (p.parent_path() / (p.stem().string() + "_" + id + ".bag")).string();
+}
+#endif
 
 int runSim(const SimOptions& o) {
   scenario::Suite suite;
@@ -85,6 +107,26 @@ int runSim(const SimOptions& o) {
                r.met() ? "" : fmt::format(" (expected {})", scenario::toString(r.expected)),
                r.event_time_s, r.distance_m, r.real_time_factor);
   };
+#ifdef BURROW_HAS_ROS
+  if (!o.record.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(o.record).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+      fmt::print(stderr, "burrow sim: --record: directory {} does not exist\n", dir.string());
+      return 2;
+    }
+    const std::size_t enabled = static_cast<std::size_t>(std::count_if(
+        runs.begin(), runs.end(), [](const scenario::PreparedRun& r) { return r.spec->enabled; }));
+    ro.make_observer =
+        [&o, enabled](const scenario::PreparedRun& r) -> std::unique_ptr<scenario::RunObserver> {
+      const Goal goal =
+          r.spec->goal_point ? Goal::inOdometry(*r.spec->goal_point) : Goal::wallFollowing();
+      const MobilityMode mode =
+          r.mode == scenario::RunMode::Aerial ? MobilityMode::Aerial : MobilityMode::Ground;
+      return std::make_unique<burrow_ros::BagRecorder>(bagPathFor(o.record, r.id, enabled), goal,
+                                                       mode, r.spec->planner.planner.kind);
+    };
+  }
+#endif
   const scenario::SuiteResult result = scenario::runSuite(runs, suite.sim, ro);
   for (const auto& r : result.runs) {
     if (r.status == scenario::Status::Incomplete) {
@@ -118,6 +160,11 @@ void registerSimCommand(CLI::App& app, Action& action) {
                   "(motion_primitives, wall_follower, potential_field)");
   sub->add_option("--filter", opts->filter, "Run only environments whose name contains this");
   sub->add_flag("--quiet,-q", opts->quiet, "No progress lines");
+#ifdef BURROW_HAS_ROS
+  sub->add_option("--record", opts->record,
+                  "Write each run as a ROS bag (sensors, odometry, setpoints, markers, tf); with "
+                  "several runs, FILE_<run>.bag");
+#endif
   sub->callback([opts, &action] { action = [opts] { return runSim(*opts); }; });
 }
 

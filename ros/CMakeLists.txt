@@ -1,0 +1,116 @@
+# ROS 1 adapter (Debian 12's ROS Noetic packages, plain CMake: no catkin). Built only when
+# BURROW_BUILD_ROS is ON and roscpp is found; see docs/ros.md.
+#
+# Two quirks of Debian's ROS 1 are handled here:
+# - its message headers spell allocators the pre-C++20 way; cmake/ros_messages.py writes corrected
+#   copies of the affected system headers into the build tree, searched before /usr/include, so
+#   the adapter compiles as C++23 like the core;
+# - rosbag's headers include the ROS 2 pluginlib/class_loader (Debian builds rosbag's encryption
+#   plugins with them), whose include directories are not on the default path.
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BURROW_ROSCPP QUIET IMPORTED_TARGET roscpp tf2_ros std_msgs sensor_msgs nav_msgs
+                  geometry_msgs visualization_msgs rosgraph_msgs)
+find_library(BURROW_ROSBAG_LIB rosbag)
+find_library(BURROW_ROSBAG_STORAGE_LIB rosbag_storage)
+find_program(BURROW_ROS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(BURROW_ROSCORE roscore)
+if(NOT BURROW_ROSCPP_FOUND OR NOT BURROW_ROSBAG_LIB OR NOT BURROW_ROSBAG_STORAGE_LIB
+   OR NOT EXISTS /usr/lib/gencpp/gen_cpp.py OR NOT BURROW_ROS_PYTHON)
+  message(WARNING "BURROW_BUILD_ROS: ROS 1 not found (roscpp, rosbag, gencpp); the ROS adapter is "
+                  "skipped. Install it with: BURROW_WITH_ROS=1 scripts/install-deps.sh")
+  return()
+endif()
+if(NOT TARGET burrow::planning OR NOT TARGET burrow::config)
+  message(WARNING "BURROW_BUILD_ROS: the ROS adapter needs the planning and config modules; skipped")
+  return()
+endif()
+message(STATUS "burrow: ROS 1 adapter enabled (roscpp ${BURROW_ROSCPP_roscpp_VERSION})")
+
+# --- C++20-compatible system message headers + burrow_msgs --------------------------------------
+set(BURROW_ROS_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/include)
+execute_process(
+  COMMAND ${BURROW_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_messages.py shim ${BURROW_ROS_GEN_DIR}
+  RESULT_VARIABLE shim_rc OUTPUT_QUIET)
+if(NOT shim_rc EQUAL 0)
+  message(FATAL_ERROR "ros/cmake/ros_messages.py shim failed (${shim_rc})")
+endif()
+
+set(BURROW_MSG_FILES msg/PositionTarget.msg msg/PlannerStatus.msg srv/MobilityService.srv)
+set(BURROW_MSG_HEADERS "")
+set(BURROW_MSG_SOURCES "")
+foreach(f IN LISTS BURROW_MSG_FILES)
+  get_filename_component(name ${f} NAME_WE)
+  list(APPEND BURROW_MSG_HEADERS ${BURROW_ROS_GEN_DIR}/burrow_msgs/${name}.h)
+  list(APPEND BURROW_MSG_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+endforeach()
+list(APPEND BURROW_MSG_HEADERS ${BURROW_ROS_GEN_DIR}/burrow_msgs/MobilityServiceRequest.h
+     ${BURROW_ROS_GEN_DIR}/burrow_msgs/MobilityServiceResponse.h)
+add_custom_command(
+  OUTPUT ${BURROW_MSG_HEADERS}
+  COMMAND ${BURROW_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_messages.py generate
+          ${BURROW_ROS_GEN_DIR} burrow_msgs ${BURROW_MSG_SOURCES}
+          -I burrow_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg -I std_msgs:/usr/share/std_msgs/msg
+          -I geometry_msgs:/usr/share/geometry_msgs/msg
+  DEPENDS ${BURROW_MSG_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_messages.py
+  COMMENT "gencpp: burrow_msgs"
+  VERBATIM)
+add_custom_target(burrow_msgs_generate DEPENDS ${BURROW_MSG_HEADERS})
+
+add_library(burrow_ros_deps INTERFACE)
+# BEFORE: the corrected headers must shadow /usr/include.
+target_include_directories(burrow_ros_deps BEFORE INTERFACE ${BURROW_ROS_GEN_DIR})
+target_include_directories(burrow_ros_deps SYSTEM INTERFACE
+  /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils /usr/include/rcutils
+  /usr/include/ament_index_cpp)
+target_link_libraries(burrow_ros_deps INTERFACE PkgConfig::BURROW_ROSCPP ${BURROW_ROSBAG_LIB}
+  ${BURROW_ROSBAG_STORAGE_LIB})
+add_dependencies(burrow_ros_deps burrow_msgs_generate)
+
+# --- the adapter library: converters, parameters, bag recording ------------------------------
+add_library(burrow_ros src/conversions.cpp src/parameters.cpp src/bag_recorder.cpp)
+add_library(burrow::ros ALIAS burrow_ros)
+target_include_directories(burrow_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(burrow_ros PUBLIC burrow_ros_deps burrow::planning burrow::config PRIVATE burrow_warnings)
+if(TARGET burrow::mobility)
+  target_link_libraries(burrow_ros PUBLIC burrow::mobility)
+endif()
+if(TARGET burrow::scenario)
+  target_link_libraries(burrow_ros PUBLIC burrow::scenario)
+  target_compile_definitions(burrow_ros PUBLIC BURROW_ROS_HAS_SCENARIO=1)
+endif()
+add_dependencies(burrow_ros burrow_msgs_generate)
+
+# --- nodes, laid out as a ROS package in the build tree ---------------------------------------
+# <build>/ros/share/burrow_ros holds package.xml, launch/, config/ and rviz/ (symlinks) and the
+# node executables, so `ROS_PACKAGE_PATH=<build>/ros/share roslaunch burrow_ros sim.launch` works.
+set(BURROW_ROS_PKG_DIR ${CMAKE_CURRENT_BINARY_DIR}/share/burrow_ros)
+file(MAKE_DIRECTORY ${BURROW_ROS_PKG_DIR})
+configure_file(package.xml ${BURROW_ROS_PKG_DIR}/package.xml COPYONLY)
+foreach(dir launch config rviz)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${BURROW_ROS_PKG_DIR}/${dir} SYMBOLIC)
+endforeach()
+
+function(burrow_ros_node name)
+  add_executable(${name} nodes/${name}.cpp)
+  target_link_libraries(${name} PRIVATE burrow_ros ${ARGN} burrow_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${BURROW_ROS_PKG_DIR}/lib)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/burrow_ros)
+endfunction()
+
+burrow_ros_node(local_planner_node)
+if(TARGET burrow::mobility)
+  burrow_ros_node(mobility_services_node)
+endif()
+if(TARGET burrow::scenario)
+  burrow_ros_node(sim_node)
+endif()
+if(TARGET burrow::mapping)
+  burrow_ros_node(local_mapper_node burrow::mapping)
+endif()
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/burrow_ros)
+install(DIRECTORY launch config rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/burrow_ros)
+
+if(BURROW_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

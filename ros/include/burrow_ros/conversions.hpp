@@ -1,0 +1,136 @@
+#pragma once
+/// @file
+/// Converters between ROS 1 messages and burrow's middleware-free types, in the style of
+/// grid_map_ros: free functions `fromMessage(msg)` returning the value or the reason it was
+/// rejected, and `toMessage(value, ..., msg)`. No algorithm code and no parameter reads here.
+///
+/// Frames: the names of burrow's four frames are the caller's (FrameNames, from parameters).
+/// Conventions of the messages follow REP 103/105: nav_msgs/Odometry has its pose in
+/// header.frame_id (the odometry frame) and its twist in child_frame_id (the body frame).
+
+#include <burrow_msgs/PlannerStatus.h>
+#include <burrow_msgs/PositionTarget.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/Range.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <expected>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "burrow/cloud/processor.hpp"
+#include "burrow/core/frames.hpp"
+#include "burrow/core/goal.hpp"
+#include "burrow/core/point_cloud.hpp"
+#include "burrow/core/position_target.hpp"
+#include "burrow/core/state.hpp"
+#include "burrow/planning/planner.hpp"
+
+namespace burrow_ros {
+
+/// A converted value, or why the message was rejected (a sentence for the log).
+template <class T>
+using Result = std::expected<T, std::string>;
+
+/// tf frame names of burrow's frames.
+struct FrameNames {
+  std::string odom{"odom"};                   ///< Frame::Odometry
+  std::string body{"base_link"};              ///< Frame::Body
+  std::string stabilized{"base_stabilized"};  ///< Frame::GravityAlignedBody (yaw only)
+  std::string sensor{"velodyne"};             ///< Frame::Sensor
+
+  [[nodiscard]] const std::string& name(burrow::Frame frame) const;
+  /// The burrow frame called `frame_id`; empty for an unknown name.
+  [[nodiscard]] std::optional<burrow::Frame> frameOf(std::string_view frame_id) const;
+};
+
+/// Options of the point-cloud converter.
+struct CloudOptions {
+  /// An organised or unorganised cloud with zero points is rejected unless this is set (a VLP-16
+  /// always returns points; an empty message usually means a driver fault).
+  bool allow_empty{false};
+};
+
+/// Time of a ROS stamp [s].
+inline double toSeconds(const ros::Time& t) { return t.toSec(); }
+/// ROS stamp of a time [s] (clamped to 0 for negative or non-finite input).
+ros::Time toRosTime(double t_s);
+
+/// PointCloud2 (VLP-16 layout: float32 x, y, z; optional intensity, ring, return_type; any point
+/// step) -> PointCloud in the sensor frame. Rejected: missing or non-numeric x/y/z fields, big
+/// endian data, fields outside the point step, data shorter than width * height * point_step,
+/// a zero stamp, an empty cloud (unless allowed).
+Result<burrow::PointCloud> fromMessage(const sensor_msgs::PointCloud2& msg,
+                                       const CloudOptions& options = {});
+
+/// PointCloud -> PointCloud2 with fields x, y, z, intensity (float32), ring (uint16),
+/// return_type (uint8); unorganised (height 1).
+void toMessage(const burrow::PointCloud& cloud, const std::string& frame_id,
+               sensor_msgs::PointCloud2& msg);
+
+/// Processed cloud (bare points) -> PointCloud2 with float32 x, y, z.
+void toMessage(const burrow::ProcessedCloud& cloud, const std::string& frame_id,
+               sensor_msgs::PointCloud2& msg);
+
+/// Odometry -> State in the odometry frame. The twist is in child_frame_id (the body frame) and
+/// is rotated into the odometry frame. Rejected: header.frame_id not the odometry frame, a zero
+/// stamp, non-finite pose or twist, a quaternion whose norm is not within 10 % of 1.
+Result<burrow::State> fromMessage(const nav_msgs::Odometry& msg, const FrameNames& frames);
+
+/// State -> Odometry (pose in the odometry frame, twist in the body frame).
+void toMessage(const burrow::State& state, const FrameNames& frames, nav_msgs::Odometry& msg);
+
+/// Goal pose -> Goal. The odometry frame gives an odometry goal; the body or the gravity-aligned
+/// body frame gives a body goal (moving with the vehicle: x = 1, y = 0 is wall following).
+/// Rejected: another frame, non-finite position.
+Result<burrow::Goal> fromMessage(const geometry_msgs::PoseStamped& msg, const FrameNames& frames);
+
+/// Goal -> PoseStamped (orientation identity).
+void toMessage(const burrow::Goal& goal, double stamp, const FrameNames& frames,
+               geometry_msgs::PoseStamped& msg);
+
+/// Range -> clearance [m]. Rejected: non-finite range, or outside [min_range, max_range] (no
+/// return; the clearance is then unknown).
+Result<double> fromMessage(const sensor_msgs::Range& msg);
+
+/// PositionTarget <-> burrow_msgs/PositionTarget. header.frame_id names the xy frame.
+void toMessage(const burrow::PositionTarget& target, const FrameNames& frames,
+               burrow_msgs::PositionTarget& msg);
+/// Rejected: unknown enum values, non-finite fields used by the control modes.
+Result<burrow::PositionTarget> fromMessage(const burrow_msgs::PositionTarget& msg);
+
+/// The Position Target as a velocity command in the gravity-aligned body frame, for vehicles that
+/// take velocity commands: velocity control as is (rotated into the body frame); position control
+/// as (target - current) / horizon_s, clamped to max_speed_mps, and the yaw error / horizon_s.
+void toTwist(const burrow::PositionTarget& target, const burrow::State& latest, double horizon_s,
+             double max_speed_mps, const FrameNames& frames, geometry_msgs::TwistStamped& msg);
+
+/// PlanResult -> burrow_msgs/PlannerStatus (counts per class; no geometry).
+void toMessage(const burrow::PlanResult& plan, double stamp, std::string_view planner,
+               const std::string& frame_id, burrow_msgs::PlannerStatus& msg);
+
+/// Colour of a primitive class in the markers (RGBA): Free blue, NearCollision orange,
+/// Collision red, Infeasible grey; the selected primitive is green.
+std_msgs::ColorRGBA colorOf(burrow::PrimitiveClass c);
+
+/// Every primitive of a cycle as a MarkerArray in the planning frame `frame_id`:
+/// id 0 "primitives" LINE_LIST with a colour per vertex (colorOf), id 1 "selected" LINE_STRIP
+/// (green; DELETE when nothing was selected), id 2 "target" SPHERE at the target position
+/// (position control; DELETE otherwise).
+void toMarkers(const burrow::PlanResult& plan, double stamp, const std::string& frame_id,
+               visualization_msgs::MarkerArray& msg);
+
+/// T_a_b -> TransformStamped (parent a, child b).
+void toMessage(const burrow::Transform3& T_a_b, double stamp, const std::string& parent,
+               const std::string& child, geometry_msgs::TransformStamped& msg);
+
+/// Rejects a stamp older than `now - max_age_s` or newer than `now + max_age_s` [s]
+/// (max_age_s <= 0 disables the check). Returns the age [s].
+Result<double> checkStamp(double stamp, double now, double max_age_s);
+
+}  // namespace burrow_ros

@@ -1,0 +1,23 @@
+<!-- The local planner node alone (docs/ros.md). Included by sim.launch and vehicle.launch. -->
+<launch>
+  <arg name="cloud" default="velodyne_points" doc="sensor_msgs/PointCloud2 of the LIDAR (VLP-16 layout)"/>
+  <arg name="odometry" default="odometry" doc="nav_msgs/Odometry of the state estimator"/>
+  <arg name="clearance_bottom" default="clearance/bottom" doc="sensor_msgs/Range to the ground"/>
+  <arg name="clearance_top" default="clearance/top" doc="sensor_msgs/Range to the ceiling"/>
+  <arg name="config" default="$(find burrow_ros)/config/local_planner.yaml" doc="planner YAML (docs/configuration.md)"/>
+  <arg name="odom_frame" default="odom"/>
+  <arg name="body_frame" default="base_link"/>
+  <arg name="sensor_frame" default="velodyne"/>
+  <arg name="max_cloud_age_s" default="0.5"/>
+  <node pkg="burrow_ros" type="local_planner_node" name="local_planner" output="screen">
+    <rosparam command="load" file="$(arg config)" ns="config"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
+    <param name="body_frame" value="$(arg body_frame)"/>
+    <param name="sensor_frame" value="$(arg sensor_frame)"/>
+    <param name="max_cloud_age_s" value="$(arg max_cloud_age_s)"/>
+    <remap from="cloud" to="$(arg cloud)"/>
+    <remap from="odometry" to="$(arg odometry)"/>
+    <remap from="clearance/bottom" to="$(arg clearance_bottom)"/>
+    <remap from="clearance/top" to="$(arg clearance_top)"/>
+  </node>
+</launch>

@@ -1,0 +1,212 @@
+// local_planner_node: burrow::LocalPlanner over ROS (thesis §6.2, Figure "Architecture of the
+// local planner node"). Topics, frames and parameters are documented in docs/ros.md.
+//
+// One planning cycle per cloud: the cloud is planned with the state at its stamp, and the
+// setpoint, status, processed cloud, markers and velocity command are published at the rate of
+// the clouds. A malformed or stale message is logged, answered with a Waiting status, and skipped.
+
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "burrow/core/error.hpp"
+#include "burrow/planning/local_planner.hpp"
+#include "burrow_ros/conversions.hpp"
+#include "burrow_ros/parameters.hpp"
+
+namespace {
+
+using burrow_ros::fromMessage;
+using burrow_ros::toMessage;
+
+class LocalPlannerNode {
+ public:
+  LocalPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : frames_(burrow_ros::readFrames(pnh)), config_(burrow_ros::readLocalPlannerConfig(pnh)) {
+    planner_ = std::make_unique<burrow::LocalPlanner>(config_.local_planner,
+                                                      burrow::makePlanner(config_.planner));
+    pnh.param("max_cloud_age_s", max_cloud_age_s_, max_cloud_age_s_);
+    pnh.param("accept_empty_clouds", cloud_options_.allow_empty, cloud_options_.allow_empty);
+    pnh.param("twist_horizon_s", twist_horizon_s_, twist_horizon_s_);
+    pnh.param("twist_max_speed_mps", twist_max_speed_mps_, twist_max_speed_mps_);
+    pnh.param("publish_stabilized_tf", publish_stabilized_tf_, publish_stabilized_tf_);
+    std::string mode = "ground";
+    pnh.param<std::string>("mobility_mode", mode, mode);
+    if (const auto m = burrow::parseMobilityMode(mode)) {
+      planner_->setMobilityMode(*m);
+    } else {
+      throw burrow::ConfigError("~mobility_mode must be ground or aerial (got '" + mode + "')");
+    }
+    planning_frame_id_ = frames_.name(config_.local_planner.planning_frame);
+
+    target_pub_ = nh.advertise<burrow_msgs::PositionTarget>("position_target", 10);
+    status_pub_ = nh.advertise<burrow_msgs::PlannerStatus>("planner_status", 10);
+    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("processed_cloud", 2);
+    marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("primitives", 2);
+    twist_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel", 10);
+
+    cloud_sub_ = nh.subscribe("cloud", 2, &LocalPlannerNode::onCloud, this);
+    odom_sub_ = nh.subscribe("odometry", 100, &LocalPlannerNode::onOdometry, this);
+    goal_sub_ = nh.subscribe("goal", 10, &LocalPlannerNode::onGoal, this);
+    bottom_sub_ = nh.subscribe<sensor_msgs::Range>(
+        "clearance/bottom", 10,
+        [this](const sensor_msgs::Range::ConstPtr& m) { onRange(*m, false); });
+    top_sub_ = nh.subscribe<sensor_msgs::Range>(
+        "clearance/top", 10, [this](const sensor_msgs::Range::ConstPtr& m) { onRange(*m, true); });
+    mode_sub_ = nh.subscribe("mobility_mode", 10, &LocalPlannerNode::onMode, this);
+    ROS_INFO(
+        "local_planner_node: planner %s, planning frame %s, clouds older than %.2f s are skipped",
+        config_.planner.kind.c_str(), planning_frame_id_.c_str(), max_cloud_age_s_);
+  }
+
+ private:
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    auto state = fromMessage(*msg, frames_);
+    if (!state) {
+      ROS_WARN_THROTTLE(1.0, "local_planner_node: odometry skipped: %s", state.error().c_str());
+      return;
+    }
+    const auto pushed = planner_->onState(*state);
+    if (pushed != burrow::StatePushResult::Accepted) {
+      ROS_WARN_THROTTLE(1.0, "local_planner_node: odometry skipped: %s",
+                        std::string(burrow::toString(pushed)).c_str());
+      return;
+    }
+    latest_ = *state;
+    if (publish_stabilized_tf_) {
+      geometry_msgs::TransformStamped tf;
+      toMessage(state->odomFromGravityAlignedBody(), state->stamp, frames_.odom, frames_.stabilized,
+                tf);
+      tf_.sendTransform(tf);
+    }
+  }
+
+  void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    auto goal = fromMessage(*msg, frames_);
+    if (!goal) {
+      ROS_WARN_THROTTLE(1.0, "local_planner_node: goal skipped: %s", goal.error().c_str());
+      return;
+    }
+    planner_->setGoal(*goal);
+  }
+
+  void onRange(const sensor_msgs::Range& msg, bool top) {
+    auto range = fromMessage(msg);
+    std::optional<double> value;
+    if (range) {
+      value = *range;
+    } else {
+      ROS_DEBUG_THROTTLE(1.0, "local_planner_node: clearance unknown: %s", range.error().c_str());
+    }
+    (top ? clearance_.top_m : clearance_.bottom_m) = value;
+    planner_->setClearance(clearance_);
+  }
+
+  void onMode(const std_msgs::String::ConstPtr& msg) {
+    if (const auto m = burrow::parseMobilityMode(msg->data)) {
+      planner_->setMobilityMode(*m);
+    } else {
+      ROS_WARN_THROTTLE(1.0, "local_planner_node: unknown mobility mode '%s'", msg->data.c_str());
+    }
+  }
+
+  void reject(const sensor_msgs::PointCloud2& msg, const std::string& reason) {
+    ROS_WARN_THROTTLE(1.0, "local_planner_node: cloud skipped: %s", reason.c_str());
+    burrow::PlanResult waiting;
+    waiting.reason = "cloud rejected: " + reason;
+    burrow_msgs::PlannerStatus status;
+    toMessage(waiting, burrow_ros::toSeconds(msg.header.stamp), config_.planner.kind,
+              planning_frame_id_, status);
+    status.cloud_status = "rejected";
+    status.cloud_points_in = msg.width * msg.height;
+    status_pub_.publish(status);
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+    auto cloud = fromMessage(*msg, cloud_options_);
+    if (!cloud) {
+      reject(*msg, cloud.error());
+      return;
+    }
+    if (auto age = burrow_ros::checkStamp(cloud->stamp, ros::Time::now().toSec(), max_cloud_age_s_);
+        !age) {
+      reject(*msg, age.error());
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const burrow::PlanResult& plan = planner_->onCloud(*cloud);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double stamp = cloud->stamp;
+
+    burrow_msgs::PlannerStatus status;
+    toMessage(plan, stamp, planner_->planner().name(), planning_frame_id_, status);
+    const auto& processed = planner_->processedCloud();
+    status.cloud_status = std::string(burrow::toString(processed.status));
+    status.cloud_points_in = static_cast<std::uint32_t>(cloud->size());
+    status.cloud_points_out = static_cast<std::uint32_t>(processed.points.size());
+    status.planning_time_s = elapsed;
+
+    if (plan.status != burrow::PlannerStatus::Waiting) {
+      burrow_msgs::PositionTarget target;
+      toMessage(plan.target, frames_, target);
+      target.header.stamp = msg->header.stamp;
+      target_pub_.publish(target);
+      if (latest_) {
+        geometry_msgs::TwistStamped twist;
+        burrow_ros::toTwist(plan.target, *latest_, twist_horizon_s_, twist_max_speed_mps_, frames_,
+                            twist);
+        twist.header.stamp = msg->header.stamp;
+        twist_pub_.publish(twist);
+      }
+    }
+    if (marker_pub_.getNumSubscribers() > 0) {
+      burrow_ros::toMarkers(plan, stamp, planning_frame_id_, markers_);
+      marker_pub_.publish(markers_);
+    }
+    if (cloud_pub_.getNumSubscribers() > 0) {
+      sensor_msgs::PointCloud2 out;
+      toMessage(processed, frames_.name(processed.frame), out);
+      cloud_pub_.publish(out);
+    }
+    // Last: the status acknowledges the cloud (the simulator node steps in lockstep on it).
+    status_pub_.publish(status);
+  }
+
+  burrow_ros::FrameNames frames_;
+  burrow::config::LocalPlannerConfig config_;
+  std::unique_ptr<burrow::LocalPlanner> planner_;
+  burrow_ros::CloudOptions cloud_options_{};
+  double max_cloud_age_s_{0.5};
+  double twist_horizon_s_{1.0};
+  double twist_max_speed_mps_{1.5};
+  bool publish_stabilized_tf_{false};
+  std::string planning_frame_id_;
+  burrow::Clearance clearance_{};
+  std::optional<burrow::State> latest_;
+  visualization_msgs::MarkerArray markers_;
+
+  ros::Publisher target_pub_, status_pub_, cloud_pub_, marker_pub_, twist_pub_;
+  ros::Subscriber cloud_sub_, odom_sub_, goal_sub_, bottom_sub_, top_sub_, mode_sub_;
+  tf2_ros::TransformBroadcaster tf_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "local_planner");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  try {
+    LocalPlannerNode node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("local_planner_node: %s", e.what());
+    return 2;
+  }
+  return 0;
+}
