@@ -18,6 +18,15 @@ defaults:
   planner:
     local_planner:
       planning_frame: odometry
+      # Points farther than this cannot change any planner's decision (primitives reach 2 m, d_c
+      # is capped at the 0.6 m near-collision buffer; the wall follower looks 3 m ahead and
+      # aside, the potential field 1.2 m): dropping them before the voxel grid and the KD-tree
+      # saves a tenth of the loop (docs/performance.md). The LIDAR still casts every ray.
+      cloud: {max_range_m: 6.0}
+      # The VLP-16 sees nothing within 0.5 m: a door frame passed that close vanishes from the
+      # instantaneous cloud. Keep the previous cycle's points that fall into that blind zone
+      # (docs/architecture.md); without it the maze runs grazed door frames.
+      blind_zone_memory_m: 0.6
     planner:
       kind: motion_primitives # MotionPrimitivePlannerParams::defaults(), except:
       motion_primitives:
@@ -25,7 +34,7 @@ defaults:
         # under the thesis's rule (cone = 180 deg) a free primitive pointing sideways or back
         # always beats a near-collision one through a doorway (docs/architecture.md).
         cost: {preferred_goal_angle_deg: 50}
-include: [robustness.yaml]  # appended after the environments below
+include: [robustness.yaml, hybrid.yaml]  # appended after the environments below
 environments:
   - {name: corridor_0.8}
   - {name: corridor_1.2}
@@ -47,13 +56,18 @@ environments:
     goal: {point: [27.0, 0.0, 1.0]}
   - {name: rough_tunnel}
   # Dense dust clouds filling the tunnel: the VLP-16 in dual-return mode with the dust filter,
-  # as the thesis ran it (§6.3.2); robustness.yaml has the run without the filter.
+  # as the thesis ran it (§6.3.2); robustness.yaml has the run without the filter. An opaque
+  # surface never returns twice, so the nearer return of every split firing is dust (separation
+  # 0, no neighbour vote): rolling, the dust just above the floor is then gone as well
+  # (docs/architecture.md, "Dust filter in the default suite").
   - name: dusty_tunnel
     lidar: {dual_return: true}
-    planner: {local_planner: {cloud: {dust: {enabled: true}}}}
+    planner: {local_planner: {cloud: {dust: {enabled: true, dual_min_separation_m: 0.0,
+                                             dual_neighbour_fraction: 0.0}}}}
   # A floor-to-1.5 m barrier across the tunnel: only flying over it reaches the end. Rolling, the
   # planner finds every primitive blocked in front of the barrier and says so.
+  # Hybrid: rolls to the barrier, takes off, flies over, lands and rolls on (thesis §7.4).
+  # Rolling alone, the recovery yaw turns it back down the tunnel until the timeout.
   - name: barrier_tunnel
-    modes: [ground, aerial]
-    stuck_time_s: 0           # the recovery yaw only turns it back down the tunnel
-    expected: {ground: stuck, aerial: successful}
+    modes: [ground, aerial, hybrid]
+    expected: {ground: timeout, aerial: successful, hybrid: successful}

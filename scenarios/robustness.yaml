@@ -13,7 +13,8 @@ environments:
     builtin: dusty_tunnel
     modes: [ground, aerial]
     lidar: {dual_return: true}
-    planner: {local_planner: {cloud: {dust: {enabled: true}}}}
+    planner: {local_planner: {cloud: {dust: {enabled: true, dual_min_separation_m: 0.0,
+                                             dual_neighbour_fraction: 0.0}}}}
   # Localisation lost twice for 5 s: wall following needs no position in this planning frame.
   - name: odometry_dropouts
     builtin: sinusoid_maze

@@ -17,6 +17,38 @@ enum Flag : std::uint8_t {
 // Both returns of one firing share the azimuth up to float rounding; VLP-16 steps are >= 1.7e-3.
 constexpr float kPairAzimuthTolerance = 5e-4F;
 
+/// atan2 within ~1e-7 rad (float), monotone, with std::atan2's signs at +-pi and zero: the
+/// filter orders points by azimuth and fits lines over a few 0.2 deg steps, and libm's atan2f
+/// was a tenth of its time. Polynomial: Abramowitz & Stegun 4.4.49 (|error| <= 2e-8 on [0, 1]).
+float fastAtan2(float y, float x) {
+  const float ax = std::abs(x);
+  const float ay = std::abs(y);
+  if (!(ax > 0.0F || ay > 0.0F)) {
+    return std::atan2(y, x);
+  }
+  const bool swap = ay > ax;
+  const float t = swap ? ax / ay : ay / ax;  // in [0, 1]
+  const float t2 = t * t;
+  float r = -0.0040540580F;
+  r = r * t2 + 0.0218612288F;
+  r = r * t2 - 0.0559098861F;
+  r = r * t2 + 0.0964200441F;
+  r = r * t2 - 0.1390853351F;
+  r = r * t2 + 0.1994653599F;
+  r = r * t2 - 0.3332985605F;
+  r = r * t2 + 0.9999993329F;
+  r *= t;
+  constexpr float kHalfPi = 1.57079632679F;
+  constexpr float kPi = 3.14159265359F;
+  if (swap) {
+    r = kHalfPi - r;
+  }
+  if (x < 0.0F) {
+    r = kPi - r;
+  }
+  return std::signbit(y) ? -r : r;
+}
+
 bool isPair(ReturnType a, ReturnType b) {
   return (a == ReturnType::Strongest && b == ReturnType::Last) ||
          (a == ReturnType::Last && b == ReturnType::Strongest);
@@ -46,29 +78,47 @@ void DustFilter::scoreSequence() {
     seq_range_[j] = range_[seq_[j]];
   }
   window_var_.resize(windows);
-  const auto inv_k = 1.0 / static_cast<double>(k);
+  const auto kd = static_cast<double>(k);
+  // Sliding sums of the window, O(1) per window instead of O(k). Values are taken relative to a
+  // reference sample that is reset (and the sums recomputed exactly) every kRebase windows, so
+  // the sums stay small and round-off neither cancels nor accumulates.
+  constexpr std::size_t kRebase = 64;
+  double a_ref = 0.0;
+  double r_ref = 0.0;
+  double sa = 0.0;
+  double sr = 0.0;
+  double saa_raw = 0.0;
+  double sar_raw = 0.0;
+  double srr_raw = 0.0;
   for (std::size_t c = 0; c < windows; ++c) {
+    if (c % kRebase == 0) {
+      a_ref = seq_azimuth_[c];
+      r_ref = seq_range_[c];
+      sa = sr = saa_raw = sar_raw = srr_raw = 0.0;
+      for (std::size_t j = c; j < c + k; ++j) {
+        const double da = seq_azimuth_[j] - a_ref;
+        const double dr = seq_range_[j] - r_ref;
+        sa += da;
+        sr += dr;
+        saa_raw += da * da;
+        sar_raw += da * dr;
+        srr_raw += dr * dr;
+      }
+    } else {
+      const double da_out = seq_azimuth_[c - 1] - a_ref;
+      const double dr_out = seq_range_[c - 1] - r_ref;
+      const double da_in = seq_azimuth_[c + k - 1] - a_ref;
+      const double dr_in = seq_range_[c + k - 1] - r_ref;
+      sa += da_in - da_out;
+      sr += dr_in - dr_out;
+      saa_raw += da_in * da_in - da_out * da_out;
+      sar_raw += da_in * dr_in - da_out * dr_out;
+      srr_raw += dr_in * dr_in - dr_out * dr_out;
+    }
     // Window [c, c + k): least-squares line range = r0 + slope * azimuth, residual variance.
-    const float* az = seq_azimuth_.data() + c;
-    const float* rg = seq_range_.data() + c;
-    double ma = 0.0;
-    double mr = 0.0;
-    for (std::size_t j = 0; j < k; ++j) {
-      ma += az[j];
-      mr += rg[j];
-    }
-    ma *= inv_k;
-    mr *= inv_k;
-    double saa = 0.0;
-    double sar = 0.0;
-    double srr = 0.0;
-    for (std::size_t j = 0; j < k; ++j) {
-      const double da = az[j] - ma;
-      const double dr = rg[j] - mr;
-      saa += da * da;
-      sar += da * dr;
-      srr += dr * dr;
-    }
+    const double saa = std::max(0.0, saa_raw - sa * sa / kd);
+    const double sar = sar_raw - sa * sr / kd;
+    const double srr = std::max(0.0, srr_raw - sr * sr / kd);
     double var = 0.0;
     if (saa > 1e-18) {
       var = std::max(0.0, srr - sar * sar / saa) / static_cast<double>(k - 2);
@@ -110,7 +160,7 @@ std::size_t DustFilter::apply(std::vector<Point>& points) {
       continue;
     }
     range_[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-    azimuth_[i] = std::atan2(p.y, p.x);
+    azimuth_[i] = fastAtan2(p.y, p.x);
     max_ring = std::max<std::uint32_t>(max_ring, p.ring);
   }
 

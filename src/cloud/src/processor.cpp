@@ -1,6 +1,7 @@
 #include "burrow/cloud/processor.hpp"
 
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "burrow/core/transform.hpp"
@@ -67,35 +68,49 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
     }
   };
   std::size_t in_range = 0;
+  // With the dust filter, the far cut waits until after it: a dust return is recognised by the
+  // far Last return of the same firing, which must still be there.
+  const double max2_first = dust ? std::numeric_limits<double>::infinity() : max2;
+  auto squaredRange = [](const Point& p) {
+    return static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
+           static_cast<double>(p.z) * p.z;
+  };
   for (const Point& p : raw.points) {
-    const double r2 = static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
-                      static_cast<double>(p.z) * p.z;
+    const double r2 = squaredRange(p);
     if (params_.drop_invalid && (!finitePoint(p) || r2 < eps2)) {
       continue;
     }
     ++counts.valid;
-    if (params_.range_filter && !(r2 >= min2 && r2 <= max2)) {  // NaN fails too
+    if (params_.range_filter && !(r2 >= min2 && r2 <= max2_first)) {  // NaN fails too
       continue;
     }
-    ++in_range;
     if (dust) {
       scratch_.push_back(p);
     } else {
+      ++in_range;
       toBody(p);
     }
   }
-  counts.in_range = in_range;
 
   // 3. Dust (sensor frame, per ring), then 4-5. sensor -> body and crop boxes (the wheels).
   if (dust) {
-    dust_.apply(scratch_);
-    counts.after_dust = scratch_.size();
     for (const Point& p : scratch_) {
+      in_range += !params_.range_filter || squaredRange(p) <= max2 ? 1 : 0;
+    }
+    dust_.apply(scratch_);
+    std::size_t after_dust = 0;
+    for (const Point& p : scratch_) {
+      if (params_.range_filter && !(squaredRange(p) <= max2)) {
+        continue;
+      }
+      ++after_dust;
       toBody(p);
     }
+    counts.after_dust = after_dust;
   } else {
     counts.after_dust = in_range;
   }
+  counts.in_range = in_range;
   counts.after_crop = body_points_.size();
 
   // 6. Voxel grid with a minimum count per voxel (noise filter), in the body frame.

@@ -66,18 +66,46 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
   std::size_t mask = slots_.size() - 1;
   const std::uint32_t gen = generation_;
 
+  // Scans come ring by ring: consecutive points usually share a voxel, so remember the last
+  // one and skip the hash probe for a run of points in it (same sums in the same order).
+  std::uint64_t last_key = ~std::uint64_t{0};  // no valid key has the top bit set
+  std::uint32_t last_cell = 0;
+  const bool nearest = params_.nearest_to_origin;
+  nearest_.clear();
+  auto keepNearest = [&](std::uint32_t cell, const Vec3f& p) {
+    const float d2 = p.squaredNorm();
+    if (d2 < nearest_[cell].d2) {
+      nearest_[cell] = Nearest{p, d2};
+    }
+  };
   for (const Vec3f& p : in) {
     const auto key = detail::voxelKey(p, inv_leaf_);
     if (!key) {
       ++skipped_;
       continue;
     }
+    if (*key == last_key) {
+      Cell& cell = cells_[last_cell];
+      cell.sx += p.x();
+      cell.sy += p.y();
+      cell.sz += p.z();
+      ++cell.count;
+      if (nearest) {
+        keepNearest(last_cell, p);
+      }
+      continue;
+    }
+    last_key = *key;
     std::size_t s = slotOf(*key, shift_);
     while (true) {
       Slot& slot = slots_[s];
       if (slot.stamp != gen) {
-        slot = Slot{*key, gen, static_cast<std::uint32_t>(cells_.size())};
+        last_cell = static_cast<std::uint32_t>(cells_.size());
+        slot = Slot{*key, gen, last_cell};
         cells_.push_back(Cell{p.x(), p.y(), p.z(), 1});
+        if (nearest) {
+          nearest_.push_back(Nearest{p, p.squaredNorm()});
+        }
         if (cells_.size() * 2 > slots_.size()) {  // keep the load factor <= 0.5
           grow();
           mask = slots_.size() - 1;
@@ -85,21 +113,30 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
         break;
       }
       if (slot.key == *key) {
+        last_cell = slot.cell;
         Cell& cell = cells_[slot.cell];
         cell.sx += p.x();
         cell.sy += p.y();
         cell.sz += p.z();
         ++cell.count;
+        if (nearest) {
+          keepNearest(slot.cell, p);
+        }
         break;
       }
       s = (s + 1) & mask;
     }
   }
   const std::uint32_t min_points = params_.min_points;
-  for (const Cell& cell : cells_) {
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    const Cell& cell = cells_[c];
     if (cell.count >= min_points) {
-      const float inv = 1.0F / static_cast<float>(cell.count);
-      out.emplace_back(cell.sx * inv, cell.sy * inv, cell.sz * inv);
+      if (nearest) {
+        out.push_back(nearest_[c].p);
+      } else {
+        const float inv = 1.0F / static_cast<float>(cell.count);
+        out.emplace_back(cell.sx * inv, cell.sy * inv, cell.sz * inv);
+      }
     }
   }
 }
@@ -128,16 +165,22 @@ std::vector<Vec3f> voxelFilterBruteForce(const std::vector<Vec3f>& in,
     float sx = 0.0F;
     float sy = 0.0F;
     float sz = 0.0F;
+    Vec3f best = in[keyed[b].second];
     while (e < keyed.size() && keyed[e].first == keyed[b].first) {
       const Vec3f& p = in[keyed[e].second];
       sx += p.x();
       sy += p.y();
       sz += p.z();
+      if (p.squaredNorm() < best.squaredNorm()) {  // input order within a key: first on ties
+        best = p;
+      }
       ++e;
     }
     if (e - b >= params.min_points) {
       const float inv = 1.0F / static_cast<float>(e - b);
-      groups.push_back({keyed[b].second, Vec3f(sx * inv, sy * inv, sz * inv)});
+      groups.push_back({keyed[b].second, params.nearest_to_origin
+                                             ? best
+                                             : Vec3f(sx * inv, sy * inv, sz * inv)});
     }
     b = e;
   }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "burrow/cloud/synthetic_scan.hpp"
 #include "burrow/core/error.hpp"
@@ -316,6 +317,31 @@ TEST(CloudFilterParams, InvalidValuesThrowNamingTheField) {
     p.ground_truncation_below_m = std::numeric_limits<double>::infinity();
     EXPECT_NE(configMessage(p).find("ground_truncation_below_m"), std::string::npos);
   }
+}
+
+// The far cut must not break dust pairs: a near dust (Strongest) return is recognised by the Last
+// return of its firing, which lies beyond max_range_m here.
+TEST(CloudProcessor, MaxRangeIsAppliedAfterTheDustFilter) {
+  CloudFilterParams params;
+  params.max_range_m = 6.0;
+  params.voxel = false;
+  params.dust.enabled = true;
+  params.dust.dual_min_separation_m = 0.0;
+  params.dust.dual_neighbour_fraction = 0.0;
+  PointCloud raw;
+  for (int a = 0; a < 60; ++a) {
+    const float az = -0.3F + 0.01F * static_cast<float>(a);
+    for (const auto& [range, type] : {std::pair{2.0F, ReturnType::Strongest},
+                                      std::pair{20.0F, ReturnType::Last}}) {
+      raw.points.push_back(Point{range * std::cos(az), range * std::sin(az), 0.0F, 100.0F, 3,
+                                 type, 0});
+    }
+  }
+  CloudProcessor processor(params);
+  const ProcessedCloud out = processor.process(raw, State{}, Frame::Body);
+  EXPECT_EQ(out.counts.in_range, 60U);  // the dust returns; the walls are beyond 6 m
+  EXPECT_EQ(out.counts.after_dust, 0U);  // every dust return removed, the far walls cut after
+  EXPECT_EQ(out.status, CloudStatus::Noisy);
 }
 
 }  // namespace

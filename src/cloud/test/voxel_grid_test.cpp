@@ -61,15 +61,17 @@ class VoxelGridOracle : public ::testing::TestWithParam<OracleCase> {};
 
 TEST_P(VoxelGridOracle, MatchesBruteForce) {
   const auto [n, leaf, min_points] = GetParam();
-  const VoxelGridParams params{leaf, min_points};
-  VoxelGrid grid(params);
-  std::vector<Vec3f> out;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {  // also exercises reuse across calls
-    const auto cloud = randomCloud(n, seed * 7919 + n);
-    grid.filter(cloud, out);
-    const auto expected = voxelFilterBruteForce(cloud, params);
-    expectSameClouds(out, expected);
-    EXPECT_LE(out.size(), grid.occupiedVoxels());
+  for (const bool nearest : {false, true}) {
+    const VoxelGridParams params{leaf, min_points, nearest};
+    VoxelGrid grid(params);
+    std::vector<Vec3f> out;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {  // also exercises reuse across calls
+      const auto cloud = randomCloud(n, seed * 7919 + n);
+      grid.filter(cloud, out);
+      const auto expected = voxelFilterBruteForce(cloud, params);
+      expectSameClouds(out, expected);
+      EXPECT_LE(out.size(), grid.occupiedVoxels());
+    }
   }
 }
 
@@ -77,6 +79,57 @@ INSTANTIATE_TEST_SUITE_P(Sizes, VoxelGridOracle,
                          ::testing::Combine(::testing::Values(0, 1, 17, 1000, 30000),
                                             ::testing::Values(0.05, 0.15, 1.0),
                                             ::testing::Values(1U, 2U, 5U)));
+
+// Scan-ordered input (points along rings, as the simulated LIDAR emits them): long runs of
+// consecutive points share a voxel, interleaved with returns to voxels seen earlier.
+TEST(VoxelGrid, RingOrderedRunsMatchBruteForce) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<float> noise(0.0F, 0.01F);
+  std::vector<Vec3f> cloud;
+  for (int ring = 0; ring < 16; ++ring) {
+    const float z = -0.5F + 0.07F * static_cast<float>(ring);
+    for (int a = 0; a < 1800; ++a) {
+      const float az = -3.14159F + 0.0034907F * static_cast<float>(a);
+      const float r = 2.0F + 0.5F * std::sin(3.0F * az);
+      cloud.emplace_back(r * std::cos(az) + noise(rng), r * std::sin(az) + noise(rng), z);
+      if (a % 97 == 0) {
+        cloud.push_back(cloud.front());  // back to a voxel of the first run
+      }
+    }
+  }
+  for (const std::uint32_t min_points : {1U, 2U, 4U}) {
+    for (const bool nearest : {false, true}) {
+      const VoxelGridParams params{0.15, min_points, nearest};
+      VoxelGrid grid(params);
+      std::vector<Vec3f> out;
+      grid.filter(cloud, out);
+      expectSameClouds(out, voxelFilterBruteForce(cloud, params));
+    }
+  }
+}
+
+// The nearest representative is a measured point and never lies behind the visible surface: for
+// a wall corner seen from the origin, the centroid sits inside the solid, the nearest point not.
+TEST(VoxelGrid, NearestToOriginKeepsTheCornerOfAnObstacle) {
+  std::vector<Vec3f> pts;
+  // Two faces of a box corner at (1, 0.5): the face x = 1 (y >= 0.5) and the face y = 0.5
+  // (x >= 1), sampled finely within one 0.2 m voxel [1.0, 1.2) x [0.4, 0.6).
+  for (int i = 0; i < 10; ++i) {
+    const float t = 0.01F * static_cast<float>(i);
+    pts.emplace_back(1.0F, 0.5F + t, 0.05F);
+    pts.emplace_back(1.0F + t, 0.5F, 0.05F);
+  }
+  std::vector<Vec3f> centroid;
+  std::vector<Vec3f> nearest;
+  VoxelGrid(VoxelGridParams{0.2, 1, false}).filter(pts, centroid);
+  VoxelGrid(VoxelGridParams{0.2, 1, true}).filter(pts, nearest);
+  ASSERT_EQ(centroid.size(), 1U);
+  ASSERT_EQ(nearest.size(), 1U);
+  EXPECT_GT(centroid[0].x(), 1.0F);  // inside the box
+  EXPECT_GT(centroid[0].y(), 0.5F);
+  EXPECT_FLOAT_EQ(nearest[0].x(), 1.0F);  // the corner itself
+  EXPECT_FLOAT_EQ(nearest[0].y(), 0.5F);
+}
 
 TEST(VoxelGrid, CentroidAndFloorAtNegativeCoordinates) {
   VoxelGrid grid({1.0, 1});

@@ -66,10 +66,11 @@ void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
     }
   }
   if (auto v = n.optionalChild("voxel")) {
-    v->rejectUnknownKeys({"enabled", "leaf_size_m", "min_points"});
+    v->rejectUnknownKeys({"enabled", "leaf_size_m", "min_points", "nearest_to_origin"});
     v->read("enabled", p.voxel);
     v->read("leaf_size_m", p.voxel_grid.leaf_size_m);
     v->read("min_points", p.voxel_grid.min_points);
+    v->read("nearest_to_origin", p.voxel_grid.nearest_to_origin);
   }
   n.read("ground_truncation_below_m", p.ground_truncation_below_m);
 }
@@ -115,8 +116,13 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
       cost->read("goal_weight", c.motion_primitives.cost.goal_weight);
     }
     if (auto t = mp->optionalChild("target")) {
-      t->rejectUnknownKeys({"control", "lookahead_s", "position_lookahead_s"});
+      t->rejectUnknownKeys({"control", "lookahead_s", "position_lookahead_s", "track", "track_time_s",
+                            "track_speed_mps", "check_command_m"});
+      t->read("check_command_m", c.motion_primitives.target.check_command_m);
       t->read("position_lookahead_s", c.motion_primitives.target.position_lookahead_s);
+      t->read("track", c.motion_primitives.target.track);
+      t->read("track_time_s", c.motion_primitives.target.track_time_s);
+      t->read("track_speed_mps", c.motion_primitives.target.track_speed_mps);
       t->readEnum("control", c.motion_primitives.target.odometry_control, parseControlMode, "position, velocity");
       t->read("lookahead_s", c.motion_primitives.target.lookahead_s);
     }
@@ -174,7 +180,8 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
 
 void readLocalPlannerParams(const YamlNode& n, LocalPlannerParams& p) {
   n.rejectUnknownKeys({"planning_frame", "truncate_ground_in_ground_mode", "truncate_ground_in_aerial_mode",
-                       "kd_leaf_size", "cloud", "history"});
+                       "kd_leaf_size", "blind_zone_memory_m", "cloud", "history"});
+  n.read("blind_zone_memory_m", p.blind_zone_memory_m);
   n.readEnum("planning_frame", p.planning_frame, parseFrame, "odometry, gravity_aligned_body");
   n.read("truncate_ground_in_ground_mode", p.truncate_ground_in_ground_mode);
   n.read("truncate_ground_in_aerial_mode", p.truncate_ground_in_aerial_mode);

@@ -24,7 +24,7 @@ planner:
   kind: motion_primitives
   motion_primitives:
     cost: {collision_buffer_m: 0.35, near_collision_buffer_m: 0.7, goal_weight: 1.0}
-    target: {control: velocity, lookahead_s: 0.4}
+    target: {control: velocity, lookahead_s: 0.4, track: true, track_time_s: 0.1, track_speed_mps: 1.2}
     ground:
       horizon_m: 2.5
       azimuth_count: 61
@@ -46,6 +46,9 @@ TEST(PlannerConfig, ReadsEveryLevel) {
   EXPECT_DOUBLE_EQ(c.local_planner.history.max_gap_s, 0.3);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.cost.collision_buffer_m, 0.35);
   EXPECT_EQ(c.planner.motion_primitives.target.odometry_control, ControlMode::Velocity);
+  EXPECT_TRUE(c.planner.motion_primitives.target.track);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.target.track_time_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.target.track_speed_mps, 1.2);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.ground.horizon_m, 2.5);
   EXPECT_NEAR(c.planner.motion_primitives.ground.fov_rad, 86.0 * std::numbers::pi / 180.0, 1e-12);
   EXPECT_EQ(c.planner.motion_primitives.aerial.elevations_rad.size(), 3U);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "burrow/core/error.hpp"
+#include "burrow/core/transform.hpp"
 
 namespace burrow {
 
@@ -19,6 +20,10 @@ void LocalPlannerParams::validate() const {
   }
   if (kd_leaf_size == 0) {
     throw ConfigError("local_planner.kd_leaf_size must be > 0 (got 0)");
+  }
+  if (!(blind_zone_memory_m >= 0.0 && blind_zone_memory_m <= 10.0)) {
+    throw ConfigError("local_planner.blind_zone_memory_m must be in [0, 10] (got " +
+                      std::to_string(blind_zone_memory_m) + ")");
   }
 }
 
@@ -50,6 +55,53 @@ void LocalPlanner::wait(double stamp, std::string reason) {
   result_.target.xy_frame = Frame::GravityAlignedBody;
 }
 
+void LocalPlanner::rememberBlindZone(const State& at_stamp) {
+  const double radius = params_.blind_zone_memory_m;
+  if (!(radius > 0.0)) {
+    return;
+  }
+  const bool odometry = params_.planning_frame == Frame::Odometry;
+  const Vec3 t_bs = params_.cloud.T_body_sensor.translation();
+  const Vec3f sensor =
+      (odometry ? at_stamp.odomFromBody() * t_bs
+                : makeTransform({at_stamp.roll, at_stamp.pitch, 0.0}, Vec3::Zero()) * t_bs)
+          .cast<float>();
+  if (!odometry && memory_stamp_ && !memory_.empty()) {
+    // The gravity-aligned body frame moves with the vehicle: carry the remembered points over
+    // by the yaw change and the displacement integrated from the velocities (no position is
+    // needed, so this also works while localisation is lost).
+    const State& prev = *memory_stamp_;
+    const double dt = at_stamp.stamp - prev.stamp;
+    const Vec3 delta = 0.5 * (prev.velocity + at_stamp.velocity) * dt;
+    const Transform3 T_now_prev = makeYawTransform(at_stamp.yaw, Vec3::Zero()).inverse() *
+                                  Transform3(Eigen::Translation3d(-delta)) *
+                                  makeYawTransform(prev.yaw, Vec3::Zero());
+    const Eigen::Matrix3f R = T_now_prev.linear().cast<float>();
+    const Vec3f t = T_now_prev.translation().cast<float>();
+    for (Vec3f& p : memory_) {
+      p = R * p + t;
+    }
+  }
+  memory_stamp_ = at_stamp;
+  const auto r2 = static_cast<float>(radius * radius);
+  // Keep for the next cycle what may fall into its blind zone: within the radius plus the
+  // distance the vehicle may travel meanwhile.
+  const auto keep2 = static_cast<float>((radius + 1.0) * (radius + 1.0));
+  memory_next_.clear();
+  for (const Vec3f& p : processed_.points) {
+    if ((p - sensor).squaredNorm() < keep2) {
+      memory_next_.push_back(p);
+    }
+  }
+  for (const Vec3f& p : memory_) {
+    if ((p - sensor).squaredNorm() < r2) {
+      processed_.points.push_back(p);
+      memory_next_.push_back(p);
+    }
+  }
+  memory_.swap(memory_next_);
+}
+
 const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
   auto at_stamp = history_.lookup(raw.stamp);
   if (!at_stamp) {
@@ -64,6 +116,7 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
     wait(raw.stamp, "noisy cloud: no point survived filtering");
     return result_;
   }
+  rememberBlindZone(*at_stamp);
   tree_.build(processed_.points);
 
   auto now = history_.latest();

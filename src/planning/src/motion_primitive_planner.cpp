@@ -50,6 +50,12 @@ void TargetParams::validate() const {
           "must be > 0");
   require(std::isfinite(position_lookahead_s), "target.position_lookahead_s", position_lookahead_s,
           "must be finite");
+  require(std::isfinite(track_time_s) && track_time_s > 0.0, "target.track_time_s", track_time_s,
+          "must be > 0");
+  require(std::isfinite(track_speed_mps), "target.track_speed_mps", track_speed_mps,
+          "must be finite");
+  require(std::isfinite(check_command_m) && check_command_m >= 0.0 && check_command_m <= 100.0,
+          "target.check_command_m", check_command_m, "must be in [0, 100]");
 }
 
 MotionPrimitivePlannerParams MotionPrimitivePlannerParams::defaults() {
@@ -109,6 +115,54 @@ PrimitiveEvaluation MotionPrimitivePlanner::cost(double min_distance_m, double g
   return e;
 }
 
+Vec3 MotionPrimitivePlanner::commandDirection(const Primitive& prim, const PrimitiveStart& start,
+                                              bool ground, bool body) const {
+  const TargetParams& tp = params_.target;
+  Vec3 d = Vec3::Zero();
+  if (tp.track) {
+    d = prim.trajectory.velocity(std::min(tp.track_time_s, prim.trajectory.duration));
+  } else if (ground || body || tp.odometry_control == ControlMode::Velocity) {
+    // Rolling, the appendix turns the heading to the commanded yaw (the tangent at lookahead_s)
+    // and drives along it, whatever the position.
+    d = prim.trajectory.velocity(std::min(tp.lookahead_s, prim.trajectory.duration));
+  } else if (tp.position_lookahead_s > 0.0) {
+    d = prim.trajectory.position(std::min(tp.position_lookahead_s, prim.trajectory.duration)) -
+        start.position;
+  } else {
+    d = prim.endpoint - start.position;
+  }
+  if (ground) {
+    d.z() = 0.0;
+  }
+  const double n = d.norm();
+  return n > 1e-9 ? Vec3(d / n) : Vec3::Zero();
+}
+
+void MotionPrimitivePlanner::trackPrimitive(const Primitive& prim, bool ground,
+                                            PositionTarget& t) const {
+  const TargetParams& tp = params_.target;
+  const double ts = std::min(tp.track_time_s, prim.trajectory.duration);
+  Vec3 v = prim.trajectory.velocity(ts);
+  const Vec3 a = prim.trajectory.acceleration(ts);
+  if (ground) {
+    v.z() = 0.0;
+  }
+  const double speed = v.norm();
+  // Time scale from the primitive's clock to the commanded traversal of the same path.
+  const double scale = tp.track_speed_mps > 0.0 && speed > 1e-6 ? tp.track_speed_mps / speed : 1.0;
+  t.xy_control = ControlMode::Velocity;
+  t.z_control = ControlMode::Velocity;
+  t.velocity = v * scale;
+  if (ground) {
+    // Rolling: the turn rate of the path's tangent, |v x a|_z / |v_xy|^2, on the same clock.
+    const double h2 = v.x() * v.x() + v.y() * v.y();
+    if (h2 > 1e-6) {
+      const double max_rate = params_.ground.limits.max_yaw_rate_rad_s * std::max(scale, 1.0);
+      t.yaw_rate = std::clamp((v.x() * a.y() - v.y() * a.x()) / h2 * scale, -max_rate, max_rate);
+    }
+  }
+}
+
 void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const bool aerial = input.mode == MobilityMode::Aerial;
   const PrimitiveGenerator& generator = aerial ? aerial_ : ground_;
@@ -127,6 +181,12 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const float col = static_cast<float>(cp.collision_buffer_m);
   const PointKdTree* tree = input.obstacles;
 
+  const bool body = input.frame != Frame::Odometry;
+  constexpr double kLineSpacing = 0.1;
+  const bool check_line = params_.target.check_command_m > 0.0;
+  const auto line_samples =
+      static_cast<std::uint32_t>(std::ceil(params_.target.check_command_m / kLineSpacing - 1e-9));
+
   std::optional<std::uint32_t> best;
   double best_cost = std::numeric_limits<double>::infinity();
   std::optional<std::uint32_t> best_outside;  // best with a_g beyond the preferred cone
@@ -142,6 +202,19 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
           d = r.distance;
           if (d <= col) {
             break;
+          }
+        }
+      }
+      if (check_line && d > col && prim.kind == PrimitiveKind::Regular) {
+        const Vec3 dir = commandDirection(prim, start, !aerial, body);
+        for (std::uint32_t k = 1; k <= line_samples && dir != Vec3::Zero(); ++k) {
+          const double s = std::min(static_cast<double>(k) * kLineSpacing, params_.target.check_command_m);
+          const NearestResult r = tree->nearest((start.position + s * dir).cast<float>(), d);
+          if (r.found) {
+            d = r.distance;
+            if (d <= col) {
+              break;
+            }
           }
         }
       }
@@ -178,7 +251,6 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   t.mobility_mode = input.mode;
   out.selected = best;
   const double max_yaw_rate = pp.limits.max_yaw_rate_rad_s;
-  const bool body = input.frame != Frame::Odometry;
 
   if (best) {
     out.status = PlannerStatus::Running;
@@ -202,6 +274,9 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
       t.xy_frame = Frame::Odometry;
       t.xy_control = params_.target.odometry_control;
       t.z_control = params_.target.odometry_control;
+    }
+    if (params_.target.track) {
+      trackPrimitive(prim, !aerial, t);
     }
     if (!aerial) {
       t.velocity.z() = 0.0;

@@ -213,3 +213,44 @@ TEST(LocalPlanner, BodyFramePlanningCommandsBodyVelocities) {
 
 }  // namespace
 }  // namespace burrow
+
+namespace burrow {
+namespace {
+
+// A point the sensor saw from 0.9 m is inside its 0.5 m blind zone after driving 0.5 m towards
+// it: the memory keeps it (odometry frame, and carried over in the gravity-aligned body frame).
+TEST(LocalPlanner, BlindZoneMemoryKeepsPointsTheLidarCanNoLongerSee) {
+  for (const Frame frame : {Frame::Odometry, Frame::GravityAlignedBody}) {
+    for (const double memory : {0.0, 0.6}) {
+      LocalPlannerParams params = test::plannerParams();
+      params.planning_frame = frame;
+      params.blind_zone_memory_m = memory;
+      params.cloud.voxel_grid.min_points = 1;
+      LocalPlanner lp = test::makeLocalPlanner(params);
+      State s0 = test::stateAt(1.0, 0.0, 0.0, 0.0, 1.0);
+      ASSERT_EQ(lp.onState(s0), StatePushResult::Accepted);
+      PointCloud seen;
+      seen.stamp = 1.0;
+      seen.points.push_back(Point{0.9F, 0.2F, 0.1F});  // sensor frame = body frame here
+      seen.points.push_back(Point{5.0F, 0.0F, 0.1F});  // something far, so the cloud is usable
+      lp.onCloud(seen);
+      State s1 = test::stateAt(1.5, 0.5, 0.0, 0.0, 1.0);
+      ASSERT_EQ(lp.onState(s1), StatePushResult::Accepted);
+      PointCloud later;
+      later.stamp = 1.5;
+      later.points.push_back(Point{4.5F, 0.0F, 0.1F});  // the near point is within 0.5 m now
+      lp.onCloud(later);
+      // Where the near point should be in the planning frame now.
+      const Vec3 expected = frame == Frame::Odometry ? Vec3(0.9, 0.2, test::kBodyHeight + 0.1)
+                                                     : Vec3(0.4, 0.2, 0.1);
+      bool found = false;
+      for (const Vec3f& p : lp.processedCloud().points) {
+        found = found || (p.cast<double>() - expected).norm() < 0.02;
+      }
+      EXPECT_EQ(found, memory > 0.0) << "frame " << toString(frame) << ", memory " << memory;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace burrow

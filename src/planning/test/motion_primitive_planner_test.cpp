@@ -201,3 +201,63 @@ TEST(MotionPrimitivePlanner, PreferredGoalConeTakesTheDoorway) {
 
 }  // namespace
 }  // namespace burrow
+
+namespace burrow {
+namespace {
+
+using test::stateAt;
+
+PlanResult planTracking(const State& s, MobilityMode mode, const Goal& goal, double speed) {
+  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
+  p.target.track = true;
+  p.target.track_speed_mps = speed;
+  PointKdTree tree;
+  tree.build({});
+  MotionPrimitivePlanner planner(p);
+  PlanningInput in;
+  in.obstacles = &tree;
+  in.state = s;
+  in.mode = mode;
+  in.goal = goal;
+  PlanResult out;
+  planner.plan(in, out);
+  return out;
+}
+
+TEST(MotionPrimitivePlanner, TrackingCommandsTheSelectedPrimitivesTangent) {
+  const State s = stateAt(0.0, 0.0, 0.0, 0.0, 1.0);
+  const Goal left = Goal::inOdometry(Vec3(2.0, 5.0, 0.2));
+  for (const double speed : {0.0, 1.5}) {
+    for (const MobilityMode mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
+      const PlanResult r = planTracking(s, mode, left, speed);
+      ASSERT_EQ(r.status, PlannerStatus::Running);
+      ASSERT_TRUE(r.selected.has_value());
+      const Primitive& prim = r.primitives.primitives[*r.selected];
+      EXPECT_EQ(r.target.xy_control, ControlMode::Velocity);
+      EXPECT_EQ(r.target.xy_frame, Frame::Odometry);
+      Vec3 tangent = prim.trajectory.velocity(0.05);
+      if (mode == MobilityMode::Ground) {
+        tangent.z() = 0.0;
+      }
+      // Along the primitive's tangent, at the requested speed (or the primitive's own).
+      EXPECT_NEAR(r.target.velocity.normalized().dot(tangent.normalized()), 1.0, 1e-9);
+      EXPECT_NEAR(r.target.velocity.norm(), speed > 0.0 ? speed : tangent.norm(), 1e-9);
+      if (mode == MobilityMode::Ground) {
+        // Turning left towards the goal: the tangent's turn rate, positive.
+        EXPECT_GT(r.target.yaw_rate, 0.0);
+      }
+    }
+  }
+}
+
+TEST(MotionPrimitivePlanner, TrackingParametersAreValidated) {
+  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
+  p.target.track_time_s = 0.0;
+  EXPECT_THROW(MotionPrimitivePlanner{p}, ConfigError);
+  p = MotionPrimitivePlannerParams::defaults();
+  p.target.track_speed_mps = std::nan("");
+  EXPECT_THROW(MotionPrimitivePlanner{p}, ConfigError);
+}
+
+}  // namespace
+}  // namespace burrow

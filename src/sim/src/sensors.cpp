@@ -21,28 +21,43 @@ void require(bool ok, std::string_view structure, std::string_view field, double
   }
 }
 
+/// SplitMix64 (Steele, Lea, Flood 2014): a 64-bit generator of a few cycles per draw, seeded
+/// with one draw of the caller's engine per scan, so a scan stays a deterministic function of
+/// that engine's state while the per-ray noise and dust draws skip the Mersenne Twister (which
+/// cost ~5 % of the simulator loop).
+class FastRng {
+ public:
+  explicit FastRng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t operator()() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31U);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
 /// Unit-variance noise from raw engine output: the sum of four 16-bit uniforms of one draw
 /// (Irwin-Hall, n = 4), centred and scaled. Close to Gaussian within +-3.46 sigma (no tails
 /// beyond), several times faster than std::normal_distribution, and identical across standard
 /// libraries.
-class Gaussian {
- public:
-  explicit Gaussian(std::mt19937_64& rng) : rng_(rng) {}
-  float operator()() {
-    const std::uint64_t bits = rng_();
-    const auto sum = static_cast<float>((bits & 0xFFFFU) + ((bits >> 16) & 0xFFFFU) +
-                                        ((bits >> 32) & 0xFFFFU) + (bits >> 48));
-    // Each term is uniform on [0, 65535]: mean 2 * 65535, variance 4 * 65536^2 / 12.
-    constexpr float kMean = 2.0F * 65535.0F;
-    constexpr float kScale = 1.7320508F / 65536.0F;  // sqrt(3) / 65536
-    return (sum - kMean) * kScale;
-  }
+template <typename Engine>
+float irwinHall4(Engine& rng) {
+  const std::uint64_t bits = rng();
+  const auto sum = static_cast<float>((bits & 0xFFFFU) + ((bits >> 16) & 0xFFFFU) +
+                                      ((bits >> 32) & 0xFFFFU) + (bits >> 48));
+  // Each term is uniform on [0, 65535]: mean 2 * 65535, variance 4 * 65536^2 / 12.
+  constexpr float kMean = 2.0F * 65535.0F;
+  constexpr float kScale = 1.7320508F / 65536.0F;  // sqrt(3) / 65536
+  return (sum - kMean) * kScale;
+}
 
- private:
-  std::mt19937_64& rng_;
-};
-
-float uniformFloat(std::mt19937_64& rng) { return static_cast<float>(rng() >> 40) * 0x1.0p-24F; }
+template <typename Engine>
+float uniformFloat(Engine& rng) {
+  return static_cast<float>(rng() >> 40) * 0x1.0p-24F;
+}
 
 struct DustSphere {
   Vec3f center;
@@ -124,11 +139,25 @@ Lidar::Lidar(LidarParams params) : params_(params) {
       rings_.push_back(static_cast<std::uint16_t>(r));
     }
   }
+  // Casting order: ring by ring, azimuth ascending. A packet of 16 neighbouring azimuths of one
+  // ring is far more coherent than one column (16 rays fanned over the whole elevation range):
+  // Embree traverses it about twice as fast, and consecutive output points then fall into the
+  // same voxel of the planner's voxel grid.
+  scan_dirs_.reserve(directions_.size());
+  scan_rings_.reserve(directions_.size());
+  for (int r = 0; r < rings; ++r) {
+    for (int a = 0; a < steps; ++a) {
+      const auto i = static_cast<std::size_t>(a) * static_cast<std::size_t>(rings) +
+                     static_cast<std::size_t>(r);
+      scan_dirs_.push_back(directions_[i]);
+      scan_rings_.push_back(rings_[i]);
+    }
+  }
 }
 
 PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, double stamp,
                        std::span<const DustVolume> dust, std::mt19937_64& rng) const {
-  const std::size_t n = directions_.size();
+  const std::size_t n = scan_dirs_.size();
   // Scratch buffers reused by each thread across scans.
   thread_local std::vector<Vec3f> dirs_world;
   thread_local std::vector<float> ranges;
@@ -140,12 +169,13 @@ PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, dou
   const Eigen::Matrix3f R = T_world_sensor.linear().cast<float>();
   const Vec3f origin = T_world_sensor.translation().cast<float>();
   for (std::size_t i = 0; i < n; ++i) {
-    dirs_world[i] = R * directions_[i];
+    dirs_world[i] = R * scan_dirs_[i];
   }
   const auto max_range = static_cast<float>(params_.max_range_m);
   world.castRays(origin, dirs_world, max_range, ranges, abs_cos);
 
-  std::vector<DustSphere> spheres;
+  thread_local std::vector<DustSphere> spheres;
+  spheres.clear();
   for (const auto& d : dust) {
     if (d.density > 0.0 && d.radius_m > 0.0 &&
         (d.center - T_world_sensor.translation()).norm() < params_.max_range_m + d.radius_m) {
@@ -158,52 +188,61 @@ PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, dou
   PointCloud cloud;
   cloud.stamp = stamp;
   cloud.frame = Frame::Sensor;
-  cloud.points.reserve(params_.dual_return ? n + n / 4 : n);
+  const std::size_t capacity = params_.dual_return && !spheres.empty() ? 2 * n : n;
+  cloud.points.reserve(capacity);
   const auto min_range = static_cast<float>(params_.min_range_m);
   const auto noise_std = static_cast<float>(params_.range_noise_std_m);
   const bool noisy = noise_std > 0.0F;
-  Gaussian gauss(rng);
+  FastRng fast(rng());
 
   auto emit = [&](std::size_t i, float range, float intensity, ReturnType type) {
     if (noisy) {
-      range += noise_std * gauss();
+      range += noise_std * irwinHall4(fast);
     }
     if (range < min_range || range > max_range) {
       return;
     }
-    const Vec3f p = directions_[i] * range;
-    cloud.points.push_back(Point{p.x(), p.y(), p.z(), intensity, rings_[i], type, 0});
+    const Vec3f& d = scan_dirs_[i];
+    cloud.points.push_back(
+        Point{d.x() * range, d.y() * range, d.z() * range, intensity, scan_rings_[i], type, 0});
   };
+
+  const ReturnType wall_type = params_.dual_return ? ReturnType::Both : ReturnType::Single;
+  if (spheres.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isfinite(ranges[i])) {
+        emit(i, ranges[i], wallIntensity(abs_cos[i]), wall_type);
+      }
+    }
+    return cloud;
+  }
 
   for (std::size_t i = 0; i < n; ++i) {
     const float wall = ranges[i];
     const bool wall_hit = std::isfinite(wall);
     float dust_range = std::numeric_limits<float>::infinity();
-    if (!spheres.empty()) {
-      const Vec3f& d = dirs_world[i];
-      const float t_end = wall_hit ? wall : max_range;
-      for (const auto& s : spheres) {
-        // Chord of the ray through the sphere (origin at the sensor).
-        const float b = d.dot(s.center);
-        const float disc = b * b - (s.center.squaredNorm() - s.radius2);
-        if (disc <= 0.0F) {
-          continue;
-        }
-        const float root = std::sqrt(disc);
-        const float t0 = std::max(b - root, min_range);
-        const float t1 = std::min(b + root, t_end);
-        if (t1 <= t0) {
-          continue;
-        }
-        const float length = t1 - t0;
-        if (uniformFloat(rng) < 1.0F - std::exp(-s.density * length)) {
-          dust_range = std::min(dust_range, t0 + uniformFloat(rng) * length);
-        }
+    const Vec3f& d = dirs_world[i];
+    const float t_end = wall_hit ? wall : max_range;
+    for (const auto& s : spheres) {
+      // Chord of the ray through the sphere (origin at the sensor).
+      const float b = d.dot(s.center);
+      const float disc = b * b - (s.center.squaredNorm() - s.radius2);
+      if (disc <= 0.0F) {
+        continue;
+      }
+      const float root = std::sqrt(disc);
+      const float t0 = std::max(b - root, min_range);
+      const float t1 = std::min(b + root, t_end);
+      if (t1 <= t0) {
+        continue;
+      }
+      const float length = t1 - t0;
+      if (uniformFloat(fast) < 1.0F - std::exp(-s.density * length)) {
+        dust_range = std::min(dust_range, t0 + uniformFloat(fast) * length);
       }
     }
-    const bool dust_hit = std::isfinite(dust_range);
-    if (dust_hit) {
-      const float intensity = 200.0F + 55.0F * uniformFloat(rng);
+    if (std::isfinite(dust_range)) {
+      const float intensity = 200.0F + 55.0F * uniformFloat(fast);
       if (params_.dual_return) {
         emit(i, dust_range, intensity, ReturnType::Strongest);
         if (wall_hit) {
@@ -213,8 +252,7 @@ PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, dou
         emit(i, dust_range, intensity, ReturnType::Single);
       }
     } else if (wall_hit) {
-      emit(i, wall, wallIntensity(abs_cos[i]),
-           params_.dual_return ? ReturnType::Both : ReturnType::Single);
+      emit(i, wall, wallIntensity(abs_cos[i]), wall_type);
     }
   }
   return cloud;
@@ -254,14 +292,13 @@ PointCloud heightCloud(const World& world, const Transform3& T_world_body, bool 
                  static_cast<float>(params.max_range_m), ranges);
   PointCloud cloud;
   cloud.frame = Frame::Body;
-  Gaussian gauss(rng);
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(ranges[i])) {
       continue;
     }
     float r = ranges[i];
     if (params.range_noise_std_m > 0.0) {
-      r += static_cast<float>(params.range_noise_std_m) * gauss();
+      r += static_cast<float>(params.range_noise_std_m) * irwinHall4(rng);
     }
     if (r < params.min_range_m || r > params.max_range_m) {
       continue;

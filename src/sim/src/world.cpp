@@ -218,6 +218,17 @@ void castPackets(RTCScene scene, const Vec3f& origin, std::span<const Vec3f> dir
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
+  // Embree writes only tfar and the hit: the fields shared by every ray are set once.
+  for (std::size_t k = 0; k < 16; ++k) {
+    rh.ray.org_x[k] = origin.x();
+    rh.ray.org_y[k] = origin.y();
+    rh.ray.org_z[k] = origin.z();
+    rh.ray.tnear[k] = 0.0F;
+    rh.ray.time[k] = 0.0F;
+    rh.ray.mask[k] = 0xFFFFFFFFU;
+    rh.ray.id[k] = static_cast<unsigned>(k);
+    rh.ray.flags[k] = 0;
+  }
   const std::size_t n = dirs.size();
   for (std::size_t start = 0; start < n; start += 16) {
     const std::size_t count = std::min<std::size_t>(16, n - start);
@@ -225,18 +236,10 @@ void castPackets(RTCScene scene, const Vec3f& origin, std::span<const Vec3f> dir
       const bool active = k < count;
       valid[k] = active ? -1 : 0;
       const Vec3f& d = dirs[active ? start + k : start];
-      rh.ray.org_x[k] = origin.x();
-      rh.ray.org_y[k] = origin.y();
-      rh.ray.org_z[k] = origin.z();
-      rh.ray.tnear[k] = 0.0F;
       rh.ray.dir_x[k] = d.x();
       rh.ray.dir_y[k] = d.y();
       rh.ray.dir_z[k] = d.z();
-      rh.ray.time[k] = 0.0F;
       rh.ray.tfar[k] = max_range;
-      rh.ray.mask[k] = 0xFFFFFFFFU;
-      rh.ray.id[k] = static_cast<unsigned>(k);
-      rh.ray.flags[k] = 0;
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }

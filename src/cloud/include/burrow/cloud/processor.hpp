@@ -3,7 +3,9 @@
 /// Point-cloud processing for the local planner (thesis §6.2.1 "Processing the Point Cloud").
 ///
 /// Pipeline, each step optional: drop NaN/Inf and origin points -> range filter (sensor frame)
-/// -> dust filter (sensor frame, per ring) -> sensor->body -> crop boxes (body frame, the wheels)
+/// -> dust filter (sensor frame, per ring; with it enabled the max-range cut follows it, since a
+/// near dust return is recognised by the far Last return of its firing)
+/// -> sensor->body -> crop boxes (body frame, the wheels)
 /// -> voxel-grid downsample with a minimum count per voxel (the noise filter)
 /// -> body->target frame with the state *at the cloud's stamp* -> ground truncation.
 

@@ -15,6 +15,12 @@ namespace burrow {
 struct VoxelGridParams {
   double leaf_size_m{0.15};     ///< voxel edge [m]
   std::uint32_t min_points{2};  ///< voxels with fewer points are dropped (noise filter)
+  /// Point output per kept voxel. false (default, as pcl::VoxelGrid): the centroid of its
+  /// points. true: its point nearest the frame's origin (the vehicle when filtering in the body
+  /// frame), a measured surface point. A centroid of a voxel over an obstacle's corner or thin
+  /// end lies inside the obstacle by up to half a leaf per axis, which a collision check with a
+  /// few centimetres of margin cannot afford; the nearest point does not erode obstacles.
+  bool nearest_to_origin{false};
   /// @throws ConfigError on leaf_size_m <= 0, below kMinLeafSizeM or non-finite, min_points == 0.
   void validate() const;
 };
@@ -43,11 +49,15 @@ class VoxelGrid {
   [[nodiscard]] std::size_t occupiedVoxels() const { return cells_.size(); }
 
  private:
-  struct Cell {  // 16 bytes: float sums (as PCL), plenty for the centroid of a voxel's points
+  struct Cell {  // float sums (as PCL), plenty for the centroid of a voxel's points
     float sx{0.0F};
     float sy{0.0F};
     float sz{0.0F};
     std::uint32_t count{0};
+  };
+  struct Nearest {  // nearest_to_origin: the voxel's point with the smallest |p|^2 (first on ties)
+    Vec3f p{Vec3f::Zero()};
+    float d2{0.0F};
   };
   struct Slot {
     std::uint64_t key{0};
@@ -60,13 +70,15 @@ class VoxelGrid {
   float inv_leaf_{1.0F};
   std::vector<Slot> slots_;
   std::vector<Cell> cells_;
+  std::vector<Nearest> nearest_;  // parallel to cells_ when params_.nearest_to_origin
   std::uint32_t generation_{0};
   unsigned shift_{64};
   std::size_t skipped_{0};
 };
 
 /// Reference: the same result computed by sorting every point by voxel (test oracle).
-/// Same voxel indexing, skipping and output order as VoxelGrid::filter(). O(n log n).
+/// Same voxel indexing, skipping, representative and output order as VoxelGrid::filter().
+/// O(n log n).
 /// @throws ConfigError if params are invalid.
 std::vector<Vec3f> voxelFilterBruteForce(const std::vector<Vec3f>& in,
                                          const VoxelGridParams& params);

@@ -5,7 +5,9 @@
 /// with the state at the cloud's stamp, builds the KD-tree and runs a Planner strategy.
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "burrow/cloud/processor.hpp"
 #include "burrow/core/state_history.hpp"
@@ -25,6 +27,13 @@ struct LocalPlannerParams {
   bool truncate_ground_in_ground_mode{true};
   bool truncate_ground_in_aerial_mode{false};
   std::uint32_t kd_leaf_size{12};
+  /// Blind-zone memory [m]: > 0 adds the previous cycle's processed points that now lie within
+  /// this radius of the sensor to the current cloud (in the gravity-aligned body frame they are
+  /// carried over by the yaw change and the integrated velocity, not the position). A
+  /// LIDAR sees nothing closer than its minimum range (0.5 m for the VLP-16), so a door frame the
+  /// vehicle passes within that range vanishes from the instantaneous cloud exactly when it
+  /// matters. 0 (the default): the thesis's instantaneous cloud only.
+  double blind_zone_memory_m{0.0};
   void validate() const;
 };
 
@@ -57,6 +66,8 @@ class LocalPlanner {
 
  private:
   void wait(double stamp, std::string reason);
+  // Blind-zone memory (LocalPlannerParams::blind_zone_memory_m) on processed_.
+  void rememberBlindZone(const State& at_stamp);
 
   LocalPlannerParams params_;
   std::unique_ptr<Planner> planner_;
@@ -64,6 +75,9 @@ class LocalPlanner {
   StateHistory history_;
   PointKdTree tree_;
   ProcessedCloud processed_;
+  std::vector<Vec3f> memory_;  // processed points near the last sensor position (odometry frame)
+  std::vector<Vec3f> memory_next_;
+  std::optional<State> memory_stamp_;  // state at the stamp of the cloud memory_ belongs to
   PlanResult result_;
   Goal goal_{Goal::wallFollowing()};
   MobilityMode mode_{MobilityMode::Ground};

@@ -44,6 +44,26 @@ struct TargetParams {
   /// keeps the vehicle closer to the path that was collision checked. <= 0 commands the endpoint
   /// (the thesis: the simulator divides the endpoint offset by the planning horizon).
   double position_lookahead_s{0.0};
+  /// Primitive tracking instead of the thesis's endpoint command: the target is velocity control
+  /// along the selected primitive's tangent at track_time_s (and, rolling, the primitive's turn
+  /// rate there), so the vehicle follows the curve that was collision checked for the next
+  /// planning period rather than the chord to the endpoint, which cuts inside curves (past door
+  /// frames). Applies in both planning frames; the yaw primitive (Stuck) is unchanged.
+  bool track{false};
+  /// Time along the primitive whose tangent is commanded [s] (> 0; about half a planner period,
+  /// the middle of the stretch flown before the next cycle replans).
+  double track_time_s{0.05};
+  /// Speed along the tracked path [m/s]: > 0 traverses the checked path at this speed (the
+  /// collision check is geometric, so the path stays valid at any speed); <= 0 keeps the
+  /// primitive's own speed profile (nominal speed_mps on average).
+  double track_speed_mps{0.0};
+  /// Collision check of the commanded straight line [m]: > 0 also checks this far along the
+  /// line the controller actually flies first (to the commanded position, or along the
+  /// commanded velocity), every 0.1 m, and a primitive's d_c is the minimum over both. The
+  /// appendix's controllers fly that straight line, not the quintic, until the next cycle; from
+  /// a start velocity pointing elsewhere it cuts inside the checked curve (past door frames).
+  /// 0 (the default): the thesis, only the primitive's samples.
+  double check_command_m{0.0};
   void validate() const;
 };
 
@@ -70,6 +90,12 @@ class MotionPrimitivePlanner final : public Planner {
                                                 const CostParams& params);
 
  private:
+  // Unit direction of the straight line the target makes the controller fly first (zero if none).
+  [[nodiscard]] Vec3 commandDirection(const Primitive& prim, const PrimitiveStart& start,
+                                      bool ground, bool body) const;
+  // Overwrites the control fields of `t` with the tracking command for `prim` (TargetParams).
+  void trackPrimitive(const Primitive& prim, bool ground, PositionTarget& t) const;
+
   MotionPrimitivePlannerParams params_;
   PrimitiveGenerator ground_;
   PrimitiveGenerator aerial_;

@@ -45,10 +45,12 @@ struct LidarParams {
 /// of the pinhole model).
 LidarParams depthCameraParams();
 
-/// Simulated LIDAR. The unit directions are computed once at construction, ordered column by
-/// column (all rings of one azimuth are consecutive) so a packet of rays is coherent.
+/// Simulated LIDAR. The unit directions are computed once at construction; directions() lists
+/// them column by column (all rings of one azimuth are consecutive), the firing order.
 ///
-/// Output points are in the SENSOR frame (x forward, y left, z up), with:
+/// Output points are in the SENSOR frame (x forward, y left, z up), ordered ring by ring (ring
+/// 0 first), azimuth ascending within a ring (rays are cast in that order: packets of 16
+/// neighbouring azimuths are coherent), with:
 /// - ring: 0 = lowest elevation;
 /// - intensity: walls 20 + 80 |cos(incidence)| (20-100), dust 200-255 (strong near returns);
 /// - return_type: Single in single-return mode (the strongest return: dust if it is hit); in
@@ -67,8 +69,8 @@ class Lidar {
   /// @param T_world_sensor sensor pose
   /// @param stamp written to the cloud [s]
   /// @param dust dust volumes in the world frame (may be empty)
-  /// @param rng random engine for noise and dust; the output is a deterministic function of its
-  ///        state
+  /// @param rng random engine for noise and dust: one draw seeds the scan's own fast generator,
+  ///        so the output is a deterministic function of the engine's state
   /// @return cloud in Frame::Sensor
   [[nodiscard]] PointCloud scan(const World& world, const Transform3& T_world_sensor, double stamp,
                                 std::span<const DustVolume> dust, std::mt19937_64& rng) const;
@@ -86,6 +88,8 @@ class Lidar {
   std::vector<double> elevations_;
   std::vector<Vec3f> directions_;
   std::vector<std::uint16_t> rings_;
+  std::vector<Vec3f> scan_dirs_;  // directions_ ring by ring: the casting and output order
+  std::vector<std::uint16_t> scan_rings_;
 };
 
 /// LIDAR-based height sensor looking straight up or down from the body (the clearance sensors of
