@@ -48,6 +48,31 @@ def per_environment(main, others):
         print(row)
 
 
+def roll_fly_hybrid(main):
+    """One row per environment that has a hybrid run: roll-only, fly-only and hybrid side by side."""
+    by = {}
+    for r in main["results"]:
+        by.setdefault(r["name"], {})[r["mode"]] = r
+    print("| environment | roll only | fly only | hybrid | hybrid take-offs / landings | "
+          "hybrid energy / fly-only energy |")
+    print("|---|---|---|---|---|---|")
+
+    def cell(r):
+        if r is None:
+            return "–"
+        status = r["status"] if r["met"] else f"**{r['status']}**"
+        return f"{status}, {r['event_time_s']:.1f} s, {r['distance_m']:.1f} m, {r['energy_j']:.0f} J"
+
+    for name, modes in by.items():
+        h = modes.get("hybrid")
+        if h is None:
+            continue
+        a = modes.get("aerial")
+        ratio = f"{h['energy_j'] / a['energy_j']:.2f}" if a and a["energy_j"] > 0 else "–"
+        print(f"| {name} | {cell(modes.get('ground'))} | {cell(a)} | {cell(h)} | "
+              f"{h.get('take_offs', 0)} / {h.get('landings', 0)} | {ratio} |")
+
+
 if __name__ == "__main__":
     if len(sys.argv) < 2:
         sys.exit(__doc__)
@@ -56,3 +81,5 @@ if __name__ == "__main__":
     summary(data)
     print("\n## Per environment and mode\n")
     per_environment(data[0], data[1:])
+    print("\n## Roll only, fly only and hybrid\n")
+    roll_fly_hybrid(data[0])
