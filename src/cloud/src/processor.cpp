@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include "burrow/core/transform.hpp"
@@ -145,10 +146,22 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
           .cast<float>();
   const bool truncate = params_.ground_truncation;
   const auto z_min = static_cast<float>(-params_.ground_truncation_below_m);
+  const auto slope = static_cast<float>(
+      std::tan(params_.ground_truncation_slope_deg * std::numbers::pi / 180.0));
+  const auto cap = static_cast<float>(params_.ground_truncation_slope_cap_m);
+  const Eigen::Matrix3f r_ga =
+      rotationFromRollPitchYaw({state_at_stamp.roll, state_at_stamp.pitch, 0.0}).cast<float>();
   out.points.reserve(body->size());
   for (const Vec3f& p_body : *body) {
-    if (truncate && z_row.dot(p_body) < z_min) {
-      continue;
+    if (truncate) {
+      if (slope > 0.0F) {
+        const Vec3f g = r_ga * p_body;
+        if (g.z() < std::min(z_min + slope * g.head<2>().norm(), cap)) {
+          continue;
+        }
+      } else if (z_row.dot(p_body) < z_min) {
+        continue;
+      }
     }
     out.points.push_back(r_tb * p_body + t_tb);
   }

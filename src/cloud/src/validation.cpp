@@ -96,6 +96,11 @@ void CloudFilterParams::validate() const {
   }
   voxel_grid.validate();
   requireFinite("ground_truncation_below_m", ground_truncation_below_m);
+  if (!std::isfinite(ground_truncation_slope_deg) || ground_truncation_slope_deg < 0.0 ||
+      ground_truncation_slope_deg >= 45.0) {
+    throwBadField("ground_truncation_slope_deg", "in [0, 45)", ground_truncation_slope_deg);
+  }
+  requireFinite("ground_truncation_slope_cap_m", ground_truncation_slope_cap_m);
 }
 
 std::string_view toString(CloudStatus status) {

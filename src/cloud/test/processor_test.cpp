@@ -204,6 +204,25 @@ TEST(CloudProcessor, GroundTruncationUsesTheGravityAlignedHeight) {
   EXPECT_EQ(proc.process(cloud, pitched).counts.output, 3U);
 }
 
+TEST(CloudProcessor, SlopeAwareGroundTruncationLetsARampThrough) {
+  CloudFilterParams params = passThrough();
+  params.ground_truncation = true;
+  params.ground_truncation_below_m = 0.15;
+  State s;
+  // A 9 deg ramp starting under the vehicle (body origin 0.2 m above the floor): at 2 m it is
+  // 0.32 m above the floor, 0.12 m above the body origin. A 0.3 m rock 0.6 m ahead and a wall.
+  const auto cloud = cloudOf({{2.0F, 0.0F, 0.12F}, {0.6F, 0.0F, 0.1F}, {3.0F, 0.0F, 1.0F}});
+  EXPECT_EQ(CloudProcessor(params).process(cloud, s, Frame::Odometry).counts.output, 3U)
+      << "flat threshold: the ramp is an obstacle";
+  params.ground_truncation_slope_deg = 12.0;
+  const auto out = CloudProcessor(params).process(cloud, s, Frame::Odometry);
+  ASSERT_EQ(out.counts.output, 2U);
+  EXPECT_FLOAT_EQ(out.points[0].x(), 0.6F) << "the near rock stays";
+  EXPECT_FLOAT_EQ(out.points[1].x(), 3.0F) << "the wall stays";
+  params.ground_truncation_slope_deg = 45.0;
+  EXPECT_NE(configMessage(params).find("ground_truncation_slope_deg"), std::string::npos);
+}
+
 TEST(CloudProcessor, FullPipelineOnATunnelScan) {
   SyntheticScene scene;
   scene.dust.push_back({Vec3(1.5, 1.2, 1.5), 0.6, 0.6});

@@ -31,7 +31,8 @@ void readBox(const YamlNode& n, Box& box) {
 
 void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
   n.rejectUnknownKeys({"drop_invalid", "range_filter", "min_range_m", "max_range_m", "dust", "sensor_pose",
-                       "crop", "crop_boxes", "voxel", "ground_truncation_below_m"});
+                       "crop", "crop_boxes", "voxel", "ground_truncation_below_m",
+                       "ground_truncation_slope_deg", "ground_truncation_slope_cap_m"});
   n.read("drop_invalid", p.drop_invalid);
   n.read("range_filter", p.range_filter);
   n.read("min_range_m", p.min_range_m);
@@ -73,6 +74,8 @@ void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
     v->read("nearest_to_origin", p.voxel_grid.nearest_to_origin);
   }
   n.read("ground_truncation_below_m", p.ground_truncation_below_m);
+  n.read("ground_truncation_slope_deg", p.ground_truncation_slope_deg);
+  n.read("ground_truncation_slope_cap_m", p.ground_truncation_slope_cap_m);
 }
 
 void readPrimitiveParams(const YamlNode& n, PrimitiveParams& p) {

@@ -54,6 +54,13 @@ struct CloudFilterParams {
   bool ground_truncation{false};  ///< drop points below the vehicle (set by the planner per mode)
   double ground_truncation_below_m{
       0.15};  ///< drop z_gravity_aligned < -this [m] (relative to the body origin)
+  /// Slope-aware ground truncation: the threshold rises by tan(this) per metre of horizontal
+  /// distance from the body origin, so a ramp the wheels can climb is not a wall [deg], in
+  /// [0, 45). 0: the thesis's flat threshold. Obstacles are seen again as the vehicle comes close.
+  double ground_truncation_slope_deg{0.0};
+  /// The sloped threshold stops rising this far above the body origin [m] (walls and obstacles
+  /// above it are always kept).
+  double ground_truncation_slope_cap_m{0.15};
 
   /// @throws ConfigError naming the bad field and value.
   void validate() const;
