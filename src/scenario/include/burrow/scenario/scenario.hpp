@@ -153,11 +153,14 @@ struct HybridSetup {
       .land_speed_mps = 0.6, .landing_filter_alpha = 0.6, .landed_clearance_m = 0.4};
   double replan_period_s{1.0};      ///< A* runs at this period (and after each completion) [s]
   double map_insert_period_s{0.5};  ///< a LIDAR scan goes into the map at this period [s]
-  int map_insert_decimation{2};     ///< every n-th return of a scan goes into the map (>= 1)
+  /// Every n-th return of a scan goes into the map (>= 1): 7,200 of the VLP-16's 28,800 are
+  /// plenty at 0.2 m voxels within the 15 m map, and the insertion is the hybrid run's largest
+  /// cost after the A*.
+  int map_insert_decimation{4};
   /// Returns within this horizontal radius of the body origin (and 0.5 m vertically) are the
   /// vehicle itself (wheels, frame): kept out of the map and the terrain [m] (>= 0).
   double self_filter_radius_m{0.45};
-  double grid_size_xy_m{20.0};      ///< x-y size of the grid exported for A*, centred on the vehicle [m]
+  double grid_size_xy_m{16.0};      ///< x-y size of the grid exported for A*, centred on the vehicle [m]
   double grid_margin_z_m{1.0};      ///< the grid spans floor - margin to ceiling + margin [m]
   double waypoint_lookahead_m{1.5};  ///< the next waypoint this far along the path (§3.3.4: 1 m)
   /// Rolling: take off when the path has an air node within this distance [m].
