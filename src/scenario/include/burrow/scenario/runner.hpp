@@ -13,8 +13,13 @@
 ///  4. events in this order: collided, successful, stuck, timeout.
 /// Collision volume: aerial mode, a sphere of body.radius_m about the body origin
 /// (World::distanceToSurface); ground mode, the vertical cylinder of body.radius_m and
-/// +-body.half_height_m about the body origin probed by horizontal ray fans (the floor under the
-/// wheels is not a collision). The ceiling height also bounds the body from above.
+/// +-body.half_height_m about the body origin probed by horizontal ray fans, the lowest one
+/// vehicle.climbable_step_m above the ground (the floor under the wheels is not a collision;
+/// rolling off a larger drop is). A flying vehicle within radius + 5 cm of the ground (taking
+/// off, landing) uses the rolling volume and must not sink its wheels into the floor. The
+/// ceiling height also bounds the body from above.
+/// Hybrid runs (RunMode::Hybrid) add the mid-level stack between the sensors and the local
+/// planner; see docs/scenarios.md "Hybrid runs".
 
 #include <chrono>
 #include <functional>
