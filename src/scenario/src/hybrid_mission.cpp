@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "burrow/core/error.hpp"
 #include "burrow/mobility/z_reference.hpp"
@@ -9,10 +10,10 @@
 namespace burrow::scenario {
 namespace {
 
-constexpr double kPrimitiveElevation = 15.0 * 3.14159265358979323846 / 180.0;  // §7.3 [rad]
-constexpr double kInPlaceRadius = 0.3;
-constexpr double kAirClearance = 0.3;  // climbs in place go this far above the path [m]
-constexpr double kMaxRollSlope = 15.0 * 3.14159265358979323846 / 180.0;  // landing check [rad]  // a fly to within this horizontally is vertical [m]
+constexpr double kPrimitiveElevation = 15.0 * std::numbers::pi / 180.0;  // §7.3 [rad]
+constexpr double kInPlaceRadius = 0.3;  // a fly to within this horizontally is vertical [m]
+constexpr double kAirClearance = 0.3;   // climbs in place go this far above the path [m]
+constexpr double kMaxRollSlope = 15.0 * std::numbers::pi / 180.0;  // landing check [rad]
 
 bool isTransition(MobilityServiceMode m) {
   return m == MobilityServiceMode::TakeOff || m == MobilityServiceMode::Land;
@@ -73,14 +74,22 @@ bool rollableColumn(const VoxelGrid3& grid, const TraversabilityLayer* terrain, 
   return false;
 }
 
-/// Distance along the path to the first node whose mode satisfies `pred`; infinity if none.
-template <typename Pred>
-double distanceToFirst(const std::vector<PathNode>& path, Pred pred) {
-  double d = 0.0;
+/// Distance along the path from its first node to each node [m].
+std::vector<double> arcLengths(const std::vector<PathNode>& path) {
+  std::vector<double> arc(path.size(), 0.0);
   for (std::size_t i = 1; i < path.size(); ++i) {
-    d += (path[i].position - path[i - 1].position).norm();
+    arc[i] = arc[i - 1] + (path[i].position - path[i - 1].position).norm();
+  }
+  return arc;
+}
+
+/// Distance along the path to the first node after the start satisfying `pred`; infinity if none.
+template <typename Pred>
+double distanceToFirst(const std::vector<PathNode>& path, const std::vector<double>& arc,
+                       Pred pred) {
+  for (std::size_t i = 1; i < path.size(); ++i) {
     if (pred(path[i])) {
-      return d;
+      return arc[i];
     }
   }
   return std::numeric_limits<double>::infinity();
@@ -274,20 +283,16 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
       }
     }
   }
-  PathResult path;
   layer_.reset();
   if (setup_.use_terrain) {
-    auto layer = terrain_.layer();
-    if (layer) {
+    if (auto layer = terrain_.layer()) {
       layer_ = std::move(*layer);
-      path = astar_.plan(grid_, *layer_, start, goal);
     } else {
       ++stats_.terrain_failures;
-      path = astar_.plan(grid_, start, goal);
     }
-  } else {
-    path = astar_.plan(grid_, start, goal);
   }
+  const PathResult path =
+      layer_ ? astar_.plan(grid_, *layer_, start, goal) : astar_.plan(grid_, start, goal);
   if (!path.found() || path.path.size() < 2) {
     if (!no_path_since_) {
       no_path_since_ = t;
@@ -301,26 +306,25 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
   }
   ++stats_.paths_found;
   no_path_since_.reset();
+  const std::vector<double> arc = arcLengths(path.path);
 
   const MobilityMode current = mobilityModeOf(services_.mode());
   MobilityMode next_mode = current;
   const auto known_air = [&](const PathNode& n) { return knownAir(grid_, n); };
   if (current == MobilityMode::Ground) {
-    const double d_air = distanceToFirst(path.path, known_air);
-    if (d_air <= setup_.takeoff_lookahead_m) {
+    if (distanceToFirst(path.path, arc, known_air) <= setup_.takeoff_lookahead_m) {
       next_mode = MobilityMode::Aerial;
     }
     // A path that leaves the ground over unobserved space and comes back on another level (the
     // lower floor beyond a ledge, hidden under its edge) needs flight too: the rolling planner
     // drops the points below the vehicle and would roll off the edge.
-    double d = 0.0;
     std::optional<double> first_air;
     const double level = path.path.front().position.z();
-    for (std::size_t i = 1; i < path.path.size() && d <= 2.0 * setup_.takeoff_lookahead_m; ++i) {
-      d += (path.path[i].position - path.path[i - 1].position).norm();
+    for (std::size_t i = 1; i < path.path.size() && arc[i - 1] <= 2.0 * setup_.takeoff_lookahead_m;
+         ++i) {
       if (path.path[i].mode == MobilityMode::Aerial) {
         if (!first_air) {
-          first_air = d;
+          first_air = arc[i];
         }
       } else if (first_air) {
         if (*first_air <= setup_.takeoff_lookahead_m &&
@@ -331,14 +335,7 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
       }
     }
   } else {
-    const double d_air = distanceToFirst(path.path, known_air);
-    const double length = path.path.empty() ? 0.0 : [&] {
-      double l = 0.0;
-      for (std::size_t i = 1; i < path.path.size(); ++i) {
-        l += (path.path[i].position - path.path[i - 1].position).norm();
-      }
-      return l;
-    }();
+    const double length = arc.back();
     // Land when every column along the next landing_lookahead_m can be rolled on from the ground
     // under the vehicle: air nodes over floor nobody has seen yet (the rings do not reach the
     // ground under a flying vehicle) do not keep it in the air; the hybrid client checks the
@@ -346,10 +343,8 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
     bool ground_run = clearance.bottom_m.has_value();
     if (ground_run) {
       const double ground_z = odom.position.z() - *clearance.bottom_m;
-      double d = 0.0;
-      for (std::size_t i = 1; i < path.path.size() && d <= std::min(setup_.landing_lookahead_m, length);
-           ++i) {
-        d += (path.path[i].position - path.path[i - 1].position).norm();
+      const double lookahead = std::min(setup_.landing_lookahead_m, length);
+      for (std::size_t i = 1; i < path.path.size() && arc[i - 1] <= lookahead; ++i) {
         const double horizontal = (path.path[i].position - odom.position).head<2>().norm();
         if (!rollableColumn(grid_, layer_ ? &*layer_ : nullptr, path.path[i], ground_z,
                             horizontal)) {
@@ -358,7 +353,6 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
         }
       }
     }
-    (void)d_air;
     if (ground_run) {
       next_mode = MobilityMode::Ground;
     }
@@ -373,13 +367,11 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
     // The primitives climb or sink at most 15 deg; the 26-connected path may rise at 45 deg and
     // straight up a shaft. A height change the primitives cannot make by the waypoint is flown
     // first, in place (a fly to straight up or down, which update() commands directly).
-    double d = 0.0;
     double z_hi = odom.position.z();
     double z_lo = odom.position.z();
-    for (std::size_t i = 1; i < path.path.size() && d <= setup_.takeoff_lookahead_m; ++i) {
-      d += (path.path[i].position - path.path[i - 1].position).norm();
+    for (std::size_t i = 1; i < path.path.size() && arc[i - 1] <= setup_.takeoff_lookahead_m; ++i) {
       z_hi = std::max(z_hi, path.path[i].position.z() + kAirClearance);
-      if (d <= setup_.waypoint_lookahead_m) {
+      if (arc[i] <= setup_.waypoint_lookahead_m) {
         z_lo = std::min(z_lo, path.path[i].position.z());
       }
     }

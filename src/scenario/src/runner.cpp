@@ -351,9 +351,7 @@ struct EnvironmentRun::Impl {
     }
     const Vec3 p_before = vehicle.state().position;
     sim::VehicleInputs inputs;
-    if (auto g = sim::groundHeight(env, world, p_before.head<2>())) {
-      ground_z = *g;
-    }
+    // ground_z is the ground under p_before: set at the start and after every step below.
     const double ground_before = ground_z;
     inputs.ground_height_m = ground_z;
     inputs.bottom_clearance_m = bottom_clearance;
