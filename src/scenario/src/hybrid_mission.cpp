@@ -1,4 +1,4 @@
-#include "hybrid_mission.hpp"
+#include "burrow/scenario/hybrid_mission.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
 #include "burrow/sim/world.hpp"
-#include "hybrid_mission.hpp"
+#include "burrow/scenario/hybrid_mission.hpp"
 
 namespace burrow::scenario {
 namespace {

@@ -1,6 +1,8 @@
 #pragma once
-// The mid-level stack of a hybrid run (private to burrow::scenario): local map, hybrid A*, the
-// hybrid client and the mobility services, wired as the thesis's nodes are (§3.3, §7.4).
+/// @file
+/// The mid-level stack of a hybrid run: local map, terrain layer, hybrid A*, the hybrid client
+/// and the mobility services, wired as the thesis's nodes are (§3.3, §7.4). Middleware free: the
+/// simulator's runner and the ROS `mid_level_planner_node` both drive it.
 
 #include <deque>
 #include <optional>
@@ -43,6 +45,7 @@ struct MissionStats {
   std::uint64_t terrain_failures{0};  ///< analyses that failed (planned without the layer)
 };
 
+/// Mid-level planning loop of a hybrid mission (frames: odometry unless stated).
 class HybridMission {
  public:
   /// @param goal_odom mission goal in the odometry frame [m]
