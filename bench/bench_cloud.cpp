@@ -209,6 +209,37 @@ BENCHMARK(BM_CloudProcessor)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
+// Rolling-mode pipeline with ground truncation: flat threshold (arg 1 = 0) vs relative to the
+// local ground surface (1), same scan and state. The floor of the synthetic tunnel is 1.5 m below
+// the body origin; the threshold is set 5 cm above it (the surface seed).
+void BM_GroundTruncation(benchmark::State& state) {
+  const PointCloud& cloud = sceneFor(static_cast<int>(state.range(0)));
+  const bool surface = state.range(1) != 0;
+  state.SetLabel(std::string(nameFor(static_cast<int>(state.range(0)))) +
+                 (surface ? "/ground_surface" : "/flat"));
+  burrow::CloudFilterParams params;
+  params.ground_truncation = true;
+  params.ground_truncation_below_m = 1.45;
+  params.ground_surface.enabled = surface;
+  burrow::CloudProcessor proc(params);
+  burrow::State vehicle;
+  vehicle.position = burrow::Vec3(3.0, 1.0, 1.5);
+  vehicle.pitch = -0.05;
+  burrow::ProcessedCloud out;
+  for (auto _ : state) {
+    proc.process(cloud, vehicle, burrow::Frame::Odometry, out);
+    benchmark::DoNotOptimize(out.points.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["points_out"] = static_cast<double>(out.points.size());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(cloud.size()));
+}
+BENCHMARK(BM_GroundTruncation)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
 void BM_DustFilter(benchmark::State& state) {
   const PointCloud& cloud = state.range(0) == 0 ? dustyTunnelScan() : realScan();
   state.SetLabel(state.range(0) == 0 ? "dusty_tunnel_dual_return" : "nebula_vlp16_14831");

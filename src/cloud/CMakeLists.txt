@@ -4,6 +4,7 @@ burrow_add_module(cloud
   SOURCES
     src/voxel_grid.cpp
     src/dust_filter.cpp
+    src/ground_surface.cpp
     src/processor.cpp
     src/synthetic_scan.cpp
     src/validation.cpp
@@ -11,5 +12,6 @@ burrow_add_module(cloud
 
 burrow_add_test(voxel_grid_test SOURCES test/voxel_grid_test.cpp LIBS burrow::cloud)
 burrow_add_test(dust_filter_test SOURCES test/dust_filter_test.cpp LIBS burrow::cloud)
+burrow_add_test(ground_surface_test SOURCES test/ground_surface_test.cpp LIBS burrow::cloud)
 burrow_add_test(cloud_processor_test SOURCES test/processor_test.cpp LIBS burrow::cloud)
 burrow_add_test(synthetic_scan_test SOURCES test/synthetic_scan_test.cpp LIBS burrow::cloud)

@@ -1,5 +1,6 @@
 #include "burrow/cloud/processor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -28,7 +29,8 @@ bool insideAny(const std::vector<Eigen::AlignedBox3f>& boxes, const Vec3f& p) {
 CloudProcessor::CloudProcessor(CloudFilterParams params)
     : params_((params.validate(), std::move(params))),
       dust_(params_.dust),
-      voxel_(params_.voxel_grid) {
+      voxel_(params_.voxel_grid),
+      surface_(params_.ground_surface) {
   for (const Box& b : params_.crop_boxes_body) {
     crop_boxes_.emplace_back(b.min.cast<float>(), b.max.cast<float>());
   }
@@ -146,17 +148,25 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
           .cast<float>();
   const bool truncate = params_.ground_truncation;
   const auto z_min = static_cast<float>(-params_.ground_truncation_below_m);
-  const auto slope = static_cast<float>(
-      std::tan(params_.ground_truncation_slope_deg * std::numbers::pi / 180.0));
-  const auto cap = static_cast<float>(params_.ground_truncation_slope_cap_m);
   const Eigen::Matrix3f r_ga =
       rotationFromRollPitchYaw({state_at_stamp.roll, state_at_stamp.pitch, 0.0}).cast<float>();
+  const bool surface = truncate && params_.ground_surface.enabled;
+  const auto margin = static_cast<float>(params_.ground_surface.margin_m);
+  if (surface) {
+    // Estimated on the points before the voxel grid: a centroid would merge the rings that tell
+    // an obstacle face from a slope.
+    surface_.estimate(body_points_, r_ga, z_min - margin);
+  }
   out.points.reserve(body->size());
   for (const Vec3f& p_body : *body) {
     if (truncate) {
-      if (slope > 0.0F) {
+      if (surface) {
         const Vec3f g = r_ga * p_body;
-        if (g.z() < std::min(z_min + slope * g.head<2>().norm(), cap)) {
+        float threshold = z_min;
+        if (const auto s = surface_.surfaceAt(g.x(), g.y())) {
+          threshold = std::max(threshold, *s + margin);
+        }
+        if (g.z() < threshold) {
           continue;
         }
       } else if (z_row.dot(p_body) < z_min) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "burrow/cloud/dust_filter.hpp"
+#include "burrow/cloud/ground_surface.hpp"
 #include "burrow/cloud/processor.hpp"
 #include "burrow/cloud/voxel_grid.hpp"
 #include "format.hpp"
@@ -70,6 +71,26 @@ void DustFilterParams::validate() const {
   requireNonNegative("dust.majority_fraction", majority_fraction);
 }
 
+void GroundSurfaceParams::validate() const {
+  auto inRange = [](std::string_view field, double value, double lo, double hi, bool open_lo) {
+    if (!std::isfinite(value) || value > hi || (open_lo ? value <= lo : value < lo)) {
+      throwBadField(field,
+                    std::string("in ") + (open_lo ? "(" : "[") + detail::formatValue(lo) + ", " +
+                        detail::formatValue(hi) + "]",
+                    value);
+    }
+  };
+  inRange("ground_surface.cell_m", cell_m, 0.05, 2.0, false);
+  inRange("ground_surface.radius_m", radius_m, cell_m, 50.0, false);
+  if (!std::isfinite(max_slope_deg) || max_slope_deg <= 0.0 || max_slope_deg >= 45.0) {
+    throwBadField("ground_surface.max_slope_deg", "in (0, 45)", max_slope_deg);
+  }
+  inRange("ground_surface.max_step_m", max_step_m, 0.0, 0.5, false);
+  inRange("ground_surface.max_gap_m", max_gap_m, 0.0, radius_m, false);
+  inRange("ground_surface.max_spread_m", max_spread_m, 0.0, 2.0, true);
+  inRange("ground_surface.margin_m", margin_m, 0.0, 0.5, false);
+}
+
 void CloudFilterParams::validate() const {
   requireNonNegative("origin_epsilon_m", origin_epsilon_m);
   requireNonNegative("min_range_m", min_range_m);
@@ -96,11 +117,7 @@ void CloudFilterParams::validate() const {
   }
   voxel_grid.validate();
   requireFinite("ground_truncation_below_m", ground_truncation_below_m);
-  if (!std::isfinite(ground_truncation_slope_deg) || ground_truncation_slope_deg < 0.0 ||
-      ground_truncation_slope_deg >= 45.0) {
-    throwBadField("ground_truncation_slope_deg", "in [0, 45)", ground_truncation_slope_deg);
-  }
-  requireFinite("ground_truncation_slope_cap_m", ground_truncation_slope_cap_m);
+  ground_surface.validate();
 }
 
 std::string_view toString(CloudStatus status) {

@@ -204,23 +204,57 @@ TEST(CloudProcessor, GroundTruncationUsesTheGravityAlignedHeight) {
   EXPECT_EQ(proc.process(cloud, pitched).counts.output, 3U);
 }
 
-TEST(CloudProcessor, SlopeAwareGroundTruncationLetsARampThrough) {
+TEST(CloudProcessor, GroundSurfaceTruncationLetsARampThroughAndKeepsObstacles) {
   CloudFilterParams params = passThrough();
   params.ground_truncation = true;
   params.ground_truncation_below_m = 0.15;
   State s;
-  // A 9 deg ramp starting under the vehicle (body origin 0.2 m above the floor): at 2 m it is
-  // 0.32 m above the floor, 0.12 m above the body origin. A 0.3 m rock 0.6 m ahead and a wall.
-  const auto cloud = cloudOf({{2.0F, 0.0F, 0.12F}, {0.6F, 0.0F, 0.1F}, {3.0F, 0.0F, 1.0F}});
-  EXPECT_EQ(CloudProcessor(params).process(cloud, s, Frame::Odometry).counts.output, 3U)
-      << "flat threshold: the ramp is an obstacle";
-  params.ground_truncation_slope_deg = 12.0;
-  const auto out = CloudProcessor(params).process(cloud, s, Frame::Odometry);
-  ASSERT_EQ(out.counts.output, 2U);
-  EXPECT_FLOAT_EQ(out.points[0].x(), 0.6F) << "the near rock stays";
-  EXPECT_FLOAT_EQ(out.points[1].x(), 3.0F) << "the wall stays";
-  params.ground_truncation_slope_deg = 45.0;
-  EXPECT_NE(configMessage(params).find("ground_truncation_slope_deg"), std::string::npos);
+  // Body origin 0.2 m above the floor. A 9 deg ramp from x = 1 m: ring lines across it at
+  // x = 1.5, 2.0, 2.5 m (0.08, 0.16, 0.24 m above the floor); a 0.3 m rock face to the left, hit
+  // by two rings; a wall at x = 4 m.
+  std::vector<Vec3f> pts;
+  auto line = [&](float x, float z, float y0, float y1) {
+    for (float y = y0; y <= y1; y += 0.05F) {
+      pts.emplace_back(x, y, z);
+    }
+  };
+  const float floor_z = -0.2F;
+  line(1.0F, floor_z, -0.5F, 0.5F);
+  for (float x : {1.5F, 2.0F, 2.5F}) {
+    line(x, floor_z + (x - 1.0F) * std::tan(9.0F * std::numbers::pi_v<float> / 180.0F), -0.5F,
+         0.5F);
+  }
+  const std::size_t ramp_points = pts.size();
+  for (float z : {floor_z + 0.12F, floor_z + 0.25F}) {
+    line(1.5F, z, 1.0F, 1.3F);  // the rock face: both rings in the same cells
+  }
+  for (float z = -0.2F; z <= 1.0F; z += 0.1F) {
+    line(4.0F, z, -0.5F, 0.5F);
+  }
+  PointCloud cloud;
+  for (const Vec3f& p : pts) {
+    cloud.points.push_back(Point{p.x(), p.y(), p.z()});
+  }
+  params.ground_surface.enabled = false;
+  const auto flat = CloudProcessor(params).process(cloud, s, Frame::Odometry);
+  params.ground_surface.enabled = true;
+  const auto surface = CloudProcessor(params).process(cloud, s, Frame::Odometry);
+
+  auto count = [](const ProcessedCloud& c, auto pred) {
+    return std::ranges::count_if(c.points, pred);
+  };
+  auto onRamp = [](const Vec3f& p) { return p.x() > 1.2F && p.x() < 3.0F && p.y() < 0.7F; };
+  auto onRock = [](const Vec3f& p) { return p.y() > 0.9F; };
+  auto onWall = [](const Vec3f& p) { return p.x() > 3.9F; };
+  EXPECT_GT(count(flat, onRamp), 20) << "flat threshold: the ramp's upper rings are an obstacle";
+  EXPECT_EQ(count(surface, onRamp), 0) << "ground surface: the whole ramp is ground";
+  EXPECT_EQ(count(surface, onRock), count(flat, onRock)) << "the rock face stays";
+  EXPECT_GT(count(surface, onRock), 0);
+  EXPECT_EQ(count(surface, onWall), count(flat, onWall)) << "the wall stays above the floor band";
+  EXPECT_LT(surface.points.size(), pts.size() - ramp_points + 1);
+
+  params.ground_surface.max_slope_deg = 45.0;
+  EXPECT_NE(configMessage(params).find("ground_surface.max_slope_deg"), std::string::npos);
 }
 
 TEST(CloudProcessor, FullPipelineOnATunnelScan) {

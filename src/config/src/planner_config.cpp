@@ -32,7 +32,7 @@ void readBox(const YamlNode& n, Box& box) {
 void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
   n.rejectUnknownKeys({"drop_invalid", "range_filter", "min_range_m", "max_range_m", "dust", "sensor_pose",
                        "crop", "crop_boxes", "voxel", "ground_truncation_below_m",
-                       "ground_truncation_slope_deg", "ground_truncation_slope_cap_m"});
+                       "ground_surface"});
   n.read("drop_invalid", p.drop_invalid);
   n.read("range_filter", p.range_filter);
   n.read("min_range_m", p.min_range_m);
@@ -74,8 +74,19 @@ void readCloudParams(const YamlNode& n, CloudFilterParams& p) {
     v->read("nearest_to_origin", p.voxel_grid.nearest_to_origin);
   }
   n.read("ground_truncation_below_m", p.ground_truncation_below_m);
-  n.read("ground_truncation_slope_deg", p.ground_truncation_slope_deg);
-  n.read("ground_truncation_slope_cap_m", p.ground_truncation_slope_cap_m);
+  if (auto g = n.optionalChild("ground_surface")) {
+    g->rejectUnknownKeys({"enabled", "cell_m", "radius_m", "max_slope_deg", "max_step_m",
+                          "max_gap_m", "max_spread_m", "margin_m"});
+    GroundSurfaceParams& q = p.ground_surface;
+    g->read("enabled", q.enabled);
+    g->read("cell_m", q.cell_m);
+    g->read("radius_m", q.radius_m);
+    g->read("max_slope_deg", q.max_slope_deg);
+    g->read("max_step_m", q.max_step_m);
+    g->read("max_gap_m", q.max_gap_m);
+    g->read("max_spread_m", q.max_spread_m);
+    g->read("margin_m", q.margin_m);
+  }
 }
 
 void readPrimitiveParams(const YamlNode& n, PrimitiveParams& p) {

@@ -7,13 +7,15 @@
 /// near dust return is recognised by the far Last return of its firing)
 /// -> sensor->body -> crop boxes (body frame, the wheels)
 /// -> voxel-grid downsample with a minimum count per voxel (the noise filter)
-/// -> body->target frame with the state *at the cloud's stamp* -> ground truncation.
+/// -> body->target frame with the state *at the cloud's stamp* -> ground truncation (flat, or
+/// relative to the local ground surface).
 
 #include <cstddef>
 #include <string_view>
 #include <vector>
 
 #include "burrow/cloud/dust_filter.hpp"
+#include "burrow/cloud/ground_surface.hpp"
 #include "burrow/cloud/voxel_grid.hpp"
 #include "burrow/core/frames.hpp"
 #include "burrow/core/point_cloud.hpp"
@@ -54,13 +56,11 @@ struct CloudFilterParams {
   bool ground_truncation{false};  ///< drop points below the vehicle (set by the planner per mode)
   double ground_truncation_below_m{
       0.15};  ///< drop z_gravity_aligned < -this [m] (relative to the body origin)
-  /// Slope-aware ground truncation: the threshold rises by tan(this) per metre of horizontal
-  /// distance from the body origin, so a ramp the wheels can climb is not a wall [deg], in
-  /// [0, 45). 0: the thesis's flat threshold. Obstacles are seen again as the vehicle comes close.
-  double ground_truncation_slope_deg{0.0};
-  /// The sloped threshold stops rising this far above the body origin [m] (walls and obstacles
-  /// above it are always kept).
-  double ground_truncation_slope_cap_m{0.15};
+  /// Ground truncation relative to the local ground surface (slopes the wheels climb are not
+  /// walls): points of a surface cell are dropped up to GroundSurfaceParams::margin_m above it,
+  /// never below the flat threshold; elsewhere the flat threshold. The surface is seeded at
+  /// margin_m below the flat threshold (the ground under the wheels).
+  GroundSurfaceParams ground_surface{};
 
   /// @throws ConfigError naming the bad field and value.
   void validate() const;
@@ -128,6 +128,7 @@ class CloudProcessor {
   CloudFilterParams params_;
   DustFilter dust_;
   VoxelGrid voxel_;
+  GroundSurface surface_;
   std::vector<Eigen::AlignedBox3f> crop_boxes_;  // params_.crop_boxes_body in float
   std::vector<Point> scratch_;
   std::vector<Vec3f> body_points_;

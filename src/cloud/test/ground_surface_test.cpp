@@ -1,0 +1,215 @@
+#include "burrow/cloud/ground_surface.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "burrow/core/error.hpp"
+
+namespace burrow {
+namespace {
+
+constexpr float kFloor = -0.2F;  // body origin of a rolling vehicle 0.2 m above the floor
+constexpr float kDeg = std::numbers::pi_v<float> / 180.0F;
+
+// Rays of a 16-ring LIDAR (2 deg apart over +-15 deg, `azimuth_step_deg`) from 0.15 m above the
+// body origin onto a floor at kFloor that turns into a plane rising at `slope_deg` beyond
+// distance `foot_m` along direction `heading_rad`. Range noise `noise_m` (seeded).
+std::vector<Vec3f> rampScan(float slope_deg, float foot_m, float heading_rad, float noise_m,
+                            std::uint64_t seed, float azimuth_step_deg = 1.0F) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> noise(0.0F, noise_m);
+  const Vec3f sensor(0.0F, 0.0F, 0.15F);
+  const Vec3f u(std::cos(heading_rad), std::sin(heading_rad), 0.0F);
+  const float t_slope = std::tan(slope_deg * kDeg);
+  std::vector<Vec3f> points;
+  for (int ring = 0; ring < 16; ++ring) {
+    const float el = (-15.0F + 2.0F * static_cast<float>(ring)) * kDeg;
+    for (float az = 0.0F; az < 360.0F; az += azimuth_step_deg) {
+      const Vec3f d(std::cos(el) * std::cos(az * kDeg), std::cos(el) * std::sin(az * kDeg),
+                    std::sin(el));
+      // Floor first; beyond the foot the ramp plane z = kFloor + t_slope (u.p - foot).
+      float t = -1.0F;
+      if (d.z() < 0.0F) {
+        t = (kFloor - sensor.z()) / d.z();
+      }
+      const float along_floor = t > 0.0F ? u.dot(sensor + t * d) : 0.0F;
+      if (t < 0.0F || along_floor > foot_m) {
+        const float denom = d.z() - t_slope * u.dot(d);
+        if (std::abs(denom) < 1e-6F) {
+          continue;
+        }
+        t = (kFloor + t_slope * (u.dot(sensor) - foot_m) - sensor.z()) / denom;
+        if (t <= 0.0F || u.dot(sensor + t * d) < foot_m) {
+          continue;
+        }
+      }
+      if (t > 8.0F || t < 0.5F) {
+        continue;
+      }
+      points.push_back(sensor + (t + noise(rng)) * d);
+    }
+  }
+  return points;
+}
+
+std::string configMessage(const GroundSurfaceParams& p) {
+  try {
+    p.validate();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+GroundSurfaceParams enabled() {
+  GroundSurfaceParams p;
+  p.enabled = true;
+  return p;
+}
+
+TEST(GroundSurface, FlatFloorIsOneSurfaceAtTheFloor) {
+  GroundSurface s(enabled());
+  const auto scan = rampScan(0.0F, 100.0F, 0.0F, 0.0F, 1);
+  ASSERT_FALSE(scan.empty());
+  s.estimate(scan, kFloor);
+  EXPECT_GT(s.surfaceCells(), 100U);
+  for (const Vec3f& p : scan) {
+    if (p.head<2>().norm() < 3.0F) {
+      const auto z = s.surfaceAt(p.x(), p.y());
+      ASSERT_TRUE(z.has_value()) << p.transpose();
+      EXPECT_NEAR(*z, kFloor, 1e-3F);
+    }
+  }
+}
+
+TEST(GroundSurface, GentleRampJoinsTheSurfaceSteepRampDoesNot) {
+  // The ground rings 1-3 m ahead are spaced further apart than a cell: the search crosses gaps.
+  GroundSurface s(enabled());
+  const auto gentle = rampScan(9.0F, 1.5F, 0.0F, 0.0F, 1);
+  s.estimate(gentle, kFloor);
+  std::size_t on_ramp = 0;
+  std::size_t ramp_points = 0;
+  for (const Vec3f& p : gentle) {
+    if (p.x() > 1.7F && p.x() < 3.5F && std::abs(p.y()) < 1.0F) {
+      ++ramp_points;
+      const auto z = s.surfaceAt(p.x(), p.y());
+      on_ramp += z.has_value() && p.z() < *z + 0.05F ? 1U : 0U;
+    }
+  }
+  ASSERT_GT(ramp_points, 50U);
+  EXPECT_GT(static_cast<double>(on_ramp) / static_cast<double>(ramp_points), 0.95);
+
+  const auto steep = rampScan(35.0F, 1.5F, 0.0F, 0.0F, 1);
+  s.estimate(steep, kFloor);
+  for (const Vec3f& p : steep) {
+    if (p.x() > 1.9F && std::abs(p.y()) < 1.0F) {
+      EXPECT_FALSE(s.surfaceAt(p.x(), p.y()).has_value()) << "a 35 deg face at " << p.transpose();
+    }
+  }
+}
+
+TEST(GroundSurface, PropertyRampsBelowTheLimitAreGroundAboveItAreNot) {
+  // Seeded random ramps: slope, heading, foot distance; range noise 0, 1 or 3 cm.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<float> heading(-std::numbers::pi_v<float>,
+                                                std::numbers::pi_v<float>);
+  std::uniform_real_distribution<float> foot(1.0F, 2.5F);
+  GroundSurface s(enabled());
+  int checked = 0;
+  constexpr float kNoise[] = {0.0F, 0.01F, 0.03F};
+  for (int trial = 0; trial < 20; ++trial) {
+    const bool rollable = trial % 2 == 0;
+    const float slope = rollable ? std::uniform_real_distribution<float>(2.0F, 11.0F)(rng)
+                                 : std::uniform_real_distribution<float>(28.0F, 45.0F)(rng);
+    const float h = heading(rng);
+    const float f = foot(rng);
+    const auto scan =
+        rampScan(slope, f, h, kNoise[(trial / 2) % 3], 100 + static_cast<std::uint64_t>(trial));
+    s.estimate(scan, kFloor);
+    const Vec3f u(std::cos(h), std::sin(h), 0.0F);
+    std::size_t ramp = 0;
+    std::size_t ground = 0;
+    for (const Vec3f& p : scan) {
+      const float along = u.dot(p);
+      if (along > f + 0.4F && p.head<2>().norm() < 3.5F) {
+        ++ramp;
+        ground += s.surfaceAt(p.x(), p.y()).has_value() ? 1U : 0U;
+      }
+    }
+    if (ramp < 30) {
+      continue;
+    }
+    ++checked;
+    const double fraction = static_cast<double>(ground) / static_cast<double>(ramp);
+    if (rollable) {
+      EXPECT_GT(fraction, 0.8) << "slope " << slope << " deg, trial " << trial;
+    } else {
+      EXPECT_LT(fraction, 0.05) << "slope " << slope << " deg, trial " << trial;
+    }
+  }
+  EXPECT_GE(checked, 18);
+}
+
+TEST(GroundSurface, ObstacleFaceAndIsolatedPatchesAreNotGround) {
+  GroundSurface s(enabled());
+  std::vector<Vec3f> pts;
+  for (float y = -1.0F; y <= 1.0F; y += 0.05F) {
+    pts.emplace_back(1.2F, y, kFloor);  // floor ring
+    // a box face 1.6 m ahead, 0.3 m high, hit by three rings
+    for (float z : {kFloor + 0.1F, kFloor + 0.2F, kFloor + 0.3F}) {
+      pts.emplace_back(1.6F, y, z);
+    }
+    pts.emplace_back(6.0F, y, kFloor);  // floor seen far away, across a 4 m gap
+  }
+  s.estimate(pts, kFloor);
+  EXPECT_TRUE(s.surfaceAt(1.2F, 0.0F).has_value());
+  EXPECT_FALSE(s.surfaceAt(1.6F, 0.0F).has_value()) << "the face spreads 0.2 m in one cell";
+  EXPECT_FALSE(s.surfaceAt(6.0F, 0.0F).has_value()) << "beyond max_gap_m of any surface cell";
+
+  // A single ring on a low box top reached straight from the floor is too high a step.
+  s.estimate(std::vector<Vec3f>{{1.2F, 0.0F, kFloor}, {1.45F, 0.0F, kFloor + 0.2F}}, kFloor);
+  EXPECT_TRUE(s.surfaceAt(1.2F, 0.0F).has_value());
+  EXPECT_FALSE(s.surfaceAt(1.45F, 0.0F).has_value());
+}
+
+TEST(GroundSurface, DegenerateInputGivesNoSurface) {
+  GroundSurface s(enabled());
+  s.estimate({}, kFloor);
+  EXPECT_EQ(s.surfaceCells(), 0U);
+  EXPECT_FALSE(s.surfaceAt(1.0F, 0.0F).has_value());
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<Vec3f> bad{{kNaN, 0.0F, 0.0F},
+                               {1.0F, kNaN, kFloor},
+                               {1.0F, 0.0F, kNaN},
+                               {1e30F, 0.0F, kFloor},
+                               {1.0F, 0.0F, kFloor}};
+  s.estimate(bad, kFloor);
+  EXPECT_EQ(s.surfaceCells(), 1U);
+  EXPECT_FALSE(s.surfaceAt(kNaN, 0.0F).has_value());
+  s.estimate(bad, kNaN);
+  EXPECT_EQ(s.surfaceCells(), 0U);
+}
+
+TEST(GroundSurface, ValidateNamesTheField) {
+  GroundSurfaceParams p;
+  EXPECT_EQ(configMessage(p), "");
+  p.cell_m = 0.0;
+  EXPECT_NE(configMessage(p).find("ground_surface.cell_m"), std::string::npos);
+  p = {};
+  p.max_gap_m = 100.0;
+  EXPECT_NE(configMessage(p).find("ground_surface.max_gap_m"), std::string::npos);
+  p = {};
+  p.max_spread_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(configMessage(p).find("ground_surface.max_spread_m"), std::string::npos);
+  EXPECT_THROW(GroundSurface{p}, ConfigError);
+}
+
+}  // namespace
+}  // namespace burrow
