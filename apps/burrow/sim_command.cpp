@@ -10,12 +10,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "burrow/config/scenario_config.hpp"
 #include "burrow/core/error.hpp"
 #include "burrow/planning/planner_factory.hpp"
 #include "burrow/scenario/report.hpp"
 #include "burrow/scenario/runner.hpp"
+#include "burrow/scenario/trace.hpp"
 #include "commands.hpp"
 
 #ifdef BURROW_HAS_ROS
@@ -34,6 +37,42 @@ struct SimOptions {
   std::string filter;
   bool quiet{false};
   std::string record;  ///< bag path (ROS builds only); several runs: one bag per run
+  std::string trace;   ///< directory for per-cycle CSV traces, one per run
+};
+
+/// File name of a run's trace or bag: the run id with anything but [A-Za-z0-9.-] as '_'.
+std::string fileStem(const std::string& run_id) {
+  std::string id = run_id;
+  std::replace_if(
+      id.begin(), id.end(),
+      [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-'; },
+      '_');
+  return id;
+}
+
+/// Owns the observers of one run and hands them to the runner as one.
+class RunObservers final : public scenario::RunObserver {
+ public:
+  void add(std::unique_ptr<scenario::RunObserver> o) {
+    if (o) {
+      owned_.push_back(std::move(o));
+    }
+  }
+  void onCycle(const scenario::CycleView& v) override {
+    for (auto& o : owned_) o->onCycle(v);
+  }
+  void onOdometry(double t, const State& s) override {
+    for (auto& o : owned_) o->onOdometry(t, s);
+  }
+  void onStep(double t, const State& s, MobilityMode m) override {
+    for (auto& o : owned_) o->onStep(t, s, m);
+  }
+  void onFinished(const scenario::RunResult& r) override {
+    for (auto& o : owned_) o->onFinished(r);
+  }
+
+ private:
+  std::vector<std::unique_ptr<scenario::RunObserver>> owned_;
 };
 
 #ifdef BURROW_HAS_ROS
@@ -42,13 +81,8 @@ std::string bagPathFor(const std::string& record, const std::string& run_id, std
   if (runs <= 1) {
     return record;
   }
-  std::string id = run_id;
-  std::replace_if(
-      id.begin(), id.end(),
-      [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-'; },
-      '_');
   const std::filesystem::path p(record);
-  return (p.parent_path() / (p.stem().string() + "_" + id + ".bag")).string();
+  return (p.parent_path() / (p.stem().string() + "_" + fileStem(run_id) + ".bag")).string();
 }
 #endif
 
@@ -127,6 +161,25 @@ int runSim(const SimOptions& o) {
     };
   }
 #endif
+  if (!o.trace.empty()) {
+    const std::filesystem::path dir(o.trace);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir)) {
+      fmt::print(stderr, "burrow sim: --trace: cannot create directory {}\n", dir.string());
+      return 2;
+    }
+    ro.make_observer =
+        [inner = ro.make_observer,
+         dir](const scenario::PreparedRun& r) -> std::unique_ptr<scenario::RunObserver> {
+      auto all = std::make_unique<RunObservers>();
+      if (inner) {
+        all->add(inner(r));
+      }
+      all->add(std::make_unique<scenario::CycleTraceWriter>(dir / (fileStem(r.id) + ".csv")));
+      return all;
+    };
+  }
   const scenario::SuiteResult result = scenario::runSuite(runs, suite.sim, ro);
   for (const auto& r : result.runs) {
     if (r.status == scenario::Status::Incomplete) {
@@ -160,6 +213,9 @@ void registerSimCommand(CLI::App& app, Action& action) {
                   "(motion_primitives, wall_follower, potential_field)");
   sub->add_option("--filter", opts->filter, "Run only environments whose name contains this");
   sub->add_flag("--quiet,-q", opts->quiet, "No progress lines");
+  sub->add_option("--trace", opts->trace,
+                  "Write a per-cycle decision trace of each run to DIR/<run>.csv (pose, planner "
+                  "status and reason, selected primitive, counts per class)");
 #ifdef BURROW_HAS_ROS
   sub->add_option("--record", opts->record,
                   "Write each run as a ROS bag (sensors, odometry, setpoints, markers, tf); with "

@@ -5,13 +5,13 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(nlohmann_json REQUIRED)
 
 burrow_add_module(scenario
-  SOURCES src/scenario.cpp src/runner.cpp src/hybrid_mission.cpp src/report.cpp
+  SOURCES src/scenario.cpp src/runner.cpp src/hybrid_mission.cpp src/report.cpp src/trace.cpp
   PUBLIC_DEPS burrow::planning burrow::mapping burrow::mobility burrow::terrain burrow::sim
               burrow::vehicle
               Threads::Threads
-  PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json fmt::fmt)
 
-foreach(unit IN ITEMS runner report)
+foreach(unit IN ITEMS runner report trace)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${unit}_test.cpp)
     burrow_add_test(scenario_${unit}_test SOURCES test/${unit}_test.cpp LIBS burrow::scenario)
     if(TARGET scenario_${unit}_test)
