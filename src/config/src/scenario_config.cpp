@@ -375,7 +375,8 @@ void readHybrid(const YamlNode& n, scenario::HybridSetup& h) {
                        "replan_period_s",
                        "map_insert_period_s", "map_insert_decimation", "grid_size_xy_m",
                        "grid_margin_z_m", "waypoint_lookahead_m", "takeoff_lookahead_m",
-                       "landing_lookahead_m", "no_path_stuck_s"});
+                       "landing_lookahead_m", "no_path_stuck_s", "self_filter_radius_m",
+                       "max_roll_step_m", "unseen_ground_lookahead_m", "unseen_ground_gap_m"});
   if (auto m = n.optionalChild("map")) {
     m->rejectUnknownKeys({"resolution_m", "max_range_m", "min_range_m", "radius_m",
                           "crop_interval_m", "max_state_gap_s", "max_jump_m"});
@@ -459,6 +460,10 @@ void readHybrid(const YamlNode& n, scenario::HybridSetup& h) {
   n.read("takeoff_lookahead_m", h.takeoff_lookahead_m);
   n.read("landing_lookahead_m", h.landing_lookahead_m);
   n.read("no_path_stuck_s", h.no_path_stuck_s);
+  n.read("self_filter_radius_m", h.self_filter_radius_m);
+  n.read("max_roll_step_m", h.max_roll_step_m);
+  n.read("unseen_ground_lookahead_m", h.unseen_ground_lookahead_m);
+  n.read("unseen_ground_gap_m", h.unseen_ground_gap_m);
   try {
     h.validate();
   } catch (const std::exception& e) {
@@ -467,6 +472,13 @@ void readHybrid(const YamlNode& n, scenario::HybridSetup& h) {
 }
 
 }  // namespace
+
+void readHybridSetup(const YamlNode& node, scenario::HybridSetup& setup) {
+  if (!node.isMap()) {
+    node.fail("", "expected a mapping of hybrid options");
+  }
+  readHybrid(node, setup);
+}
 
 void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool allow_source,
                             const std::filesystem::path& base_dir) {

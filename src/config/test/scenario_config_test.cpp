@@ -130,6 +130,40 @@ environments:
   EXPECT_NE(errorOf(bad_key).find("air"), std::string::npos);
 }
 
+TEST(ScenarioConfig, HybridGroundModelKeys) {
+  const auto p = writeTemp("hybrid_ground.yaml", R"(
+environments:
+  - name: h
+    builtin: step_up_down
+    modes: [hybrid]
+    hybrid:
+      self_filter_radius_m: 0.5
+      max_roll_step_m: 0.05
+      unseen_ground_lookahead_m: 1.5
+      unseen_ground_gap_m: 0.4
+)");
+  const auto& h = loadSuiteFile(p).environments.at(0).hybrid;
+  EXPECT_DOUBLE_EQ(h.self_filter_radius_m, 0.5);
+  EXPECT_DOUBLE_EQ(h.max_roll_step_m, 0.05);
+  EXPECT_DOUBLE_EQ(h.unseen_ground_lookahead_m, 1.5);
+  EXPECT_DOUBLE_EQ(h.unseen_ground_gap_m, 0.4);
+  const scenario::HybridSetup defaults;
+  EXPECT_DOUBLE_EQ(defaults.max_roll_step_m, 0.08);
+  EXPECT_DOUBLE_EQ(defaults.unseen_ground_lookahead_m, 2.0);
+  EXPECT_DOUBLE_EQ(defaults.unseen_ground_gap_m, 0.6);
+
+  for (const char* bad : {"max_roll_step_m: -0.1", "unseen_ground_lookahead_m: 0",
+                          "unseen_ground_gap_m: -1", "self_filter_radius_m: -0.2"}) {
+    const auto f = writeTemp("bad_hybrid_ground.yaml",
+                             std::string("environments:\n  - name: a\n    hybrid: {") + bad +
+                                 "}\n");
+    const std::string msg = errorOf(f);
+    const std::string key(bad, std::string(bad).find(':'));
+    EXPECT_NE(msg.find(key), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bad_hybrid_ground.yaml:3"), std::string::npos) << msg;
+  }
+}
+
 TEST(ScenarioConfig, ErrorsNameFileLineAndKey) {
   const std::string bad_key = errorOf(kData / "bad_key.yaml");
   EXPECT_NE(bad_key.find("bad_key.yaml:4:"), std::string::npos) << bad_key;

@@ -6,6 +6,7 @@
 
 #include "burrow/core/error.hpp"
 #include "burrow/mobility/z_reference.hpp"
+#include "burrow/terrain/terrain_map.hpp"
 
 namespace burrow::scenario {
 namespace {
@@ -74,6 +75,109 @@ bool rollableColumn(const VoxelGrid3& grid, const TraversabilityLayer* terrain, 
   return false;
 }
 
+/// The ground under a path node as the mission's ground model sees it.
+struct GroundSample {
+  double z{0.0};            ///< surface height [m]
+  double uncertainty{0.0};  ///< [m]: 0 for the terrain's elevation, a voxel for the map's
+};
+
+/// What the sensors have seen of the column under a path node.
+struct ColumnView {
+  /// The ground a vehicle at the node would roll on, when it has been seen: the terrain map's
+  /// elevation of the column (the mean z of the ground points of the last scans: no free-space
+  /// carving and no voxel steps, so a floor on a voxel boundary is one height) when it has points
+  /// there at or below the node, else the top of the first occupied voxel under the node with
+  /// only observed free cells between. Empty when neither has seen it (the floor under the edge
+  /// of a step down, a sampling hole).
+  std::optional<GroundSample> ground;
+  /// Bottom of the observed free cells right under the node [m]: beams passed down to here.
+  double free_bottom{0.0};
+};
+
+ColumnView viewColumn(const VoxelGrid3& grid, const terrain::TerrainMap* tm, const PathNode& n) {
+  const double res = grid.resolution();
+  ColumnView view;
+  view.free_bottom = n.position.z() - 0.5 * res;
+  for (int k = 1; k <= 40; ++k) {
+    const Index3 c(n.cell.x(), n.cell.y(), n.cell.z() - k);
+    const Occupancy o = grid.at(c);
+    if (o == Occupancy::Occupied) {
+      view.ground = GroundSample{grid.center(c).z() + 0.5 * res, res};
+      break;
+    }
+    if (o == Occupancy::Unknown) {
+      break;
+    }
+    view.free_bottom = grid.center(c).z() - 0.5 * res;
+  }
+  if (tm != nullptr) {
+    if (const auto i = tm->grid.indexOf(n.position.x(), n.position.y());
+        i && tm->count[*i] > 0) {
+      const double e = tm->elevation_m[*i];
+      if (std::isfinite(e) && e <= n.position.z() + 0.5 * res) {
+        view.ground = GroundSample{e, 0.0};
+      }
+    }
+  }
+  return view;
+}
+
+/// Follows the ground under a path from a known height, column by column, and says where it
+/// stops being rollable: a change between two seen columns larger than a wheel rolls over on a
+/// slope of at most 15 deg, or a stretch of unseen ground that is a drop, i.e. beams passed
+/// below the ground before it (the floor at the vehicle's level is not there; the lower floor
+/// beyond a ledge, hidden under its edge). Unseen ground without that evidence (the rings'
+/// blind ring and their gaps, the floor behind an obstacle seen from above) is taken as
+/// rollable: the hybrid client checks a landing spot with the height sensor, and the rolling
+/// vehicle sees the floor as it comes closer.
+class GroundRun {
+ public:
+  enum class Verdict { Ok, Drop, Step };
+
+  /// @param z, xy ground at the start (under the wheels, or below the flying vehicle) [m]
+  /// @param step_m max_roll_step_m; @param res voxel size [m]
+  /// @param drop_within, drop_gap a drop counts when its unseen stretch begins within
+  ///        drop_within along the path and is at least drop_gap long [m]
+  GroundRun(double z, const Vec2& xy, double step_m, double res, double drop_within,
+            double drop_gap)
+      : z_(z), xy_(xy), step_(step_m), res_(res), drop_within_(drop_within), drop_gap_(drop_gap) {}
+
+  /// The next node along the path, `arc` from its start [m].
+  Verdict add(const ColumnView& view, const Vec2& xy, double arc) {
+    if (!view.ground) {
+      if (view.free_bottom < z_ - uncertainty_ - (step_ + res_)) {
+        dropped_ = true;
+      }
+      return dropped_ && last_arc_ <= drop_within_ && arc - last_arc_ >= drop_gap_
+                 ? Verdict::Drop
+                 : Verdict::Ok;
+    }
+    const GroundSample& g = *view.ground;
+    const double run = (xy - xy_).norm();
+    const double allowed = step_ + std::tan(kMaxRollSlope) * run + uncertainty_ + g.uncertainty;
+    if (std::abs(g.z - z_) > allowed) {
+      return Verdict::Step;
+    }
+    z_ = g.z;
+    uncertainty_ = g.uncertainty;
+    xy_ = xy;
+    last_arc_ = arc;
+    dropped_ = false;
+    return Verdict::Ok;
+  }
+
+ private:
+  double z_;
+  double uncertainty_{0.0};
+  Vec2 xy_;
+  double step_;
+  double res_;
+  double drop_within_;
+  double drop_gap_;
+  double last_arc_{0.0};
+  bool dropped_{false};
+};
+
 /// Distance along the path from its first node to each node [m].
 std::vector<double> arcLengths(const std::vector<PathNode>& path) {
   std::vector<double> arc(path.size(), 0.0);
@@ -116,6 +220,16 @@ void HybridSetup::validate() const {
   positive(takeoff_lookahead_m, "takeoff_lookahead_m");
   positive(landing_lookahead_m, "landing_lookahead_m");
   positive(no_path_stuck_s, "no_path_stuck_s");
+  positive(unseen_ground_lookahead_m, "unseen_ground_lookahead_m");
+  positive(unseen_ground_gap_m, "unseen_ground_gap_m");
+  const auto non_negative = [](double v, const char* field) {
+    if (!(std::isfinite(v) && v >= 0.0)) {
+      throw ConfigError(std::string("hybrid.") + field + " must be >= 0 (got " +
+                        std::to_string(v) + ")");
+    }
+  };
+  non_negative(max_roll_step_m, "max_roll_step_m");
+  non_negative(self_filter_radius_m, "self_filter_radius_m");
   if (!(std::isfinite(grid_margin_z_m) && grid_margin_z_m >= 0.0)) {
     throw ConfigError("hybrid.grid_margin_z_m must be >= 0 (got " +
                       std::to_string(grid_margin_z_m) + ")");
@@ -284,15 +398,18 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
     }
   }
   layer_.reset();
+  terrain_map_.reset();
   if (setup_.use_terrain) {
-    if (auto layer = terrain_.layer()) {
-      layer_ = std::move(*layer);
+    if (auto tm = terrain_.analyze()) {
+      layer_ = terrain::toTraversabilityLayer(*tm, setup_.terrain.inflate_untraversable_m);
+      terrain_map_ = std::move(*tm);
     } else {
       ++stats_.terrain_failures;
     }
   }
   const PathResult path =
       layer_ ? astar_.plan(grid_, *layer_, start, goal) : astar_.plan(grid_, start, goal);
+  last_path_ = path.path;  // for lastPath() (visualisation) only
   if (!path.found() || path.path.size() < 2) {
     if (!no_path_since_) {
       no_path_since_ = t;
@@ -311,43 +428,49 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
   const MobilityMode current = mobilityModeOf(services_.mode());
   MobilityMode next_mode = current;
   const auto known_air = [&](const PathNode& n) { return knownAir(grid_, n); };
+  const terrain::TerrainMap* tm = terrain_map_ ? &*terrain_map_ : nullptr;
   if (current == MobilityMode::Ground) {
     if (distanceToFirst(path.path, arc, known_air) <= setup_.takeoff_lookahead_m) {
       next_mode = MobilityMode::Aerial;
     }
-    // A path that leaves the ground over unobserved space and comes back on another level (the
-    // lower floor beyond a ledge, hidden under its edge) needs flight too: the rolling planner
-    // drops the points below the vehicle and would roll off the edge.
-    std::optional<double> first_air;
-    const double level = path.path.front().position.z();
-    for (std::size_t i = 1; i < path.path.size() && arc[i - 1] <= 2.0 * setup_.takeoff_lookahead_m;
+    // The ground along the path, followed from the ground under the wheels: a step up or down
+    // the wheels cannot roll, or ground never seen just ahead (the lower floor beyond a ledge,
+    // hidden under its edge: the rolling planner drops the points below the vehicle and would
+    // roll off), needs flight too.
+    const double contact =
+        rolling_contact_z_.value_or(odom.position.z() - clearance.bottom_m.value_or(0.0));
+    GroundRun run(contact, odom.position.head<2>(), setup_.max_roll_step_m, res,
+                  setup_.unseen_ground_lookahead_m, setup_.unseen_ground_gap_m);
+    for (std::size_t i = 1; next_mode == MobilityMode::Ground && i < path.path.size() &&
+                            arc[i] <= setup_.takeoff_lookahead_m;
          ++i) {
-      if (path.path[i].mode == MobilityMode::Aerial) {
-        if (!first_air) {
-          first_air = arc[i];
-        }
-      } else if (first_air) {
-        if (*first_air <= setup_.takeoff_lookahead_m &&
-            std::abs(path.path[i].position.z() - level) > 1.25 * res) {
-          next_mode = MobilityMode::Aerial;
-        }
-        break;
+      const PathNode& n = path.path[i];
+      if (run.add(viewColumn(grid_, tm, n), n.position.head<2>(), arc[i]) !=
+          GroundRun::Verdict::Ok) {
+        next_mode = MobilityMode::Aerial;
       }
     }
   } else {
     const double length = arc.back();
-    // Land when every column along the next landing_lookahead_m can be rolled on from the ground
-    // under the vehicle: air nodes over floor nobody has seen yet (the rings do not reach the
-    // ground under a flying vehicle) do not keep it in the air; the hybrid client checks the
-    // ground under it with the height sensor.
+    // Land when every column along the next landing_lookahead_m of the path can be rolled on
+    // from the ground under the vehicle and the ground followed column by column has no step
+    // and no drop (the rule that makes a rolling vehicle take off, over the whole lookahead: no
+    // landing on a block's top or in front of a ledge, only to take off again). Unseen ground
+    // without a drop does not keep the vehicle in the air (the rings do not reach the floor
+    // under and just ahead of a flying vehicle); the hybrid client checks the ground under it
+    // with the height sensor.
     bool ground_run = clearance.bottom_m.has_value();
     if (ground_run) {
       const double ground_z = odom.position.z() - *clearance.bottom_m;
       const double lookahead = std::min(setup_.landing_lookahead_m, length);
+      GroundRun run(ground_z, odom.position.head<2>(), setup_.max_roll_step_m, res, lookahead,
+                    setup_.unseen_ground_gap_m);
       for (std::size_t i = 1; i < path.path.size() && arc[i - 1] <= lookahead; ++i) {
-        const double horizontal = (path.path[i].position - odom.position).head<2>().norm();
-        if (!rollableColumn(grid_, layer_ ? &*layer_ : nullptr, path.path[i], ground_z,
-                            horizontal)) {
+        const PathNode& n = path.path[i];
+        const double horizontal = (n.position - odom.position).head<2>().norm();
+        if (!rollableColumn(grid_, layer_ ? &*layer_ : nullptr, n, ground_z, horizontal) ||
+            run.add(viewColumn(grid_, tm, n), n.position.head<2>(), arc[i]) !=
+                GroundRun::Verdict::Ok) {
           ground_run = false;
           break;
         }
@@ -367,21 +490,21 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
     // The primitives climb or sink at most 15 deg; the 26-connected path may rise at 45 deg and
     // straight up a shaft. A height change the primitives cannot make by the waypoint is flown
     // first, in place (a fly to straight up or down, which update() commands directly).
-    double z_hi = odom.position.z();
-    double z_lo = odom.position.z();
+    double path_top = odom.position.z();
+    double path_bottom = odom.position.z();
     for (std::size_t i = 1; i < path.path.size() && arc[i - 1] <= setup_.takeoff_lookahead_m; ++i) {
-      z_hi = std::max(z_hi, path.path[i].position.z() + kAirClearance);
+      path_top = std::max(path_top, path.path[i].position.z() + kAirClearance);
       if (arc[i] <= setup_.waypoint_lookahead_m) {
-        z_lo = std::min(z_lo, path.path[i].position.z());
+        path_bottom = std::min(path_bottom, path.path[i].position.z());
       }
     }
     const double horizontal = (wp->position - odom.position).head<2>().norm();
     const double reachable = std::tan(kPrimitiveElevation) * horizontal + 0.5 * res;
     double z_target = wp->position.z();
-    if (z_hi - odom.position.z() > reachable) {
-      z_target = z_hi;
-    } else if (odom.position.z() - z_lo > reachable) {
-      z_target = z_lo;
+    if (path_top - odom.position.z() > reachable) {
+      z_target = path_top;
+    } else if (odom.position.z() - path_bottom > reachable) {
+      z_target = path_bottom;
     }
     if (std::abs(z_target - wp->position.z()) > 1e-9) {
       // Straight up or down only as far as the column around the vehicle is free (the shaft may
@@ -405,6 +528,11 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
           z_target = dir > 0 ? std::min(z_target, limit) : std::max(z_target, limit);
           break;
         }
+      }
+      // The ceiling straight above is outside the rings' +-15 deg: the top clearance sensor
+      // bounds a climb the map cannot.
+      if (dir > 0 && clearance.top_m) {
+        z_target = std::min(z_target, odom.position.z() + *clearance.top_m - margin);
       }
       if (std::abs(z_target - odom.position.z()) > 0.5 * res) {
         wp->position = Vec3(odom.position.x(), odom.position.y(), z_target);

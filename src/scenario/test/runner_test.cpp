@@ -232,6 +232,96 @@ TEST(Runner, HybridWithTooLittleHeadroomToTakeOffIsStuck) {
   EXPECT_EQ(r.take_offs, 0U);
 }
 
+/// A hybrid environment with the default suite's settings (scenarios/default.yaml): a 6 m
+/// planner-relevant range, blind-zone memory, a 50 deg selection cone, the full VLP-16.
+ScenarioEnvironment suiteStyle(const std::string& name, GeneratorParams generator) {
+  ScenarioEnvironment e;
+  e.name = name;
+  e.origin = "runner_test";
+  e.source.kind = EnvironmentSource::Kind::Generator;
+  e.source.generator = std::move(generator);
+  e.timeout_s = 40.0;
+  e.stuck_time_s = 2.0;
+  e.success_margin_m = 1.0;
+  e.vehicle.body.radius_m = 0.25;
+  e.planner.local_planner.cloud.max_range_m = 6.0;
+  e.planner.local_planner.blind_zone_memory_m = 0.6;
+  e.planner.planner.motion_primitives.cost.preferred_goal_angle_rad = 50.0 * 3.14159265 / 180.0;
+  return e;
+}
+
+/// Starts rolling on the raised floor of a step, 4 m before it steps down 0.4 m: the lower floor
+/// right beyond the edge is hidden under it. Rolling off the edge is a collision (more than the
+/// climbable step); the mission must see the drop and fly down it.
+ScenarioEnvironment stepDownAhead(const std::string& name) {
+  sim::StepParams p;
+  p.corridor.length_m = 14.0;
+  p.step_start_m = 3.0;
+  p.step_length_m = 7.0;  // steps down at x = 10
+  ScenarioEnvironment e = suiteStyle(name, p);
+  e.start_position = Vec3(6.0, 0.0, 0.6);
+  return e;
+}
+
+TEST(Runner, HybridTakesOffAtAHiddenStepDownInsteadOfRollingOff) {
+  const RunResult r = runSingle(stepDownAhead("hybrid_step_down"), RunMode::Hybrid);
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
+  EXPECT_GE(r.take_offs, 1U);
+  EXPECT_GT(r.sim_time_s - r.aerial_time_s, 1.0) << "rolled up to the edge";
+}
+
+TEST(Runner, HybridWithoutTheDropRuleRollsOffTheStep) {
+  // The control of the test above: a drop only counts when it begins within 1 mm, i.e. never.
+  ScenarioEnvironment e = stepDownAhead("hybrid_step_down_off");
+  e.hybrid.unseen_ground_lookahead_m = 1e-3;
+  const RunResult r = runSingle(e, RunMode::Hybrid);
+  EXPECT_EQ(r.status, Status::Collided) << r.reason;
+  EXPECT_EQ(r.take_offs, 0U);
+}
+
+TEST(Runner, HybridRollsAGentleRampWithoutTakingOff) {
+  // 9 deg: the voxels make it a staircase of 0.2 m steps whose air nodes made the mission take
+  // off; the terrain's elevation per column is one continuous slope.
+  sim::RampParams p;
+  p.slope_deg = 9.0;
+  p.rise_m = 0.8;
+  const RunResult r = runSingle(suiteStyle("hybrid_gentle_ramp", p), RunMode::Hybrid);
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
+  EXPECT_EQ(r.take_offs, 0U);
+  EXPECT_DOUBLE_EQ(r.aerial_time_s, 0.0);
+}
+
+TEST(Runner, HybridCrossesTheRubbleFieldOnLessEnergyThanFlying) {
+  // Landing between blocks in front of blocks nobody has seen costs a take-off more than the
+  // few metres rolled save: the mission lands only where the ground ahead is seen to roll on.
+  const ScenarioEnvironment e = suiteStyle("hybrid_rubble", sim::rubbleFieldParams());
+  const RunResult hybrid = runSingle(e, RunMode::Hybrid);
+  const RunResult aerial = runSingle(e, RunMode::Aerial);
+  ASSERT_EQ(aerial.status, Status::Successful) << aerial.reason;
+  EXPECT_EQ(hybrid.status, Status::Successful) << hybrid.reason;
+  EXPECT_EQ(hybrid.take_offs, 1U);
+  EXPECT_LT(hybrid.energy_j, aerial.energy_j);
+}
+
+TEST(Runner, HybridClimbsInPlaceNoHigherThanTheTopClearanceAllows) {
+  // The suite's vertical_shaft/hybrid run (same name, seed and options as scenarios/default.yaml):
+  // the mission takes off in the lower tunnel, 1.5 m before the shaft, for a path that rises up
+  // it, and climbs in place under the tunnel's ceiling, which the +-15 deg rings do not see
+  // straight above; without the top-clearance bound it climbed into it.
+  ScenarioEnvironment e = suiteStyle("vertical_shaft", sim::VerticalShaftParams{});
+  e.source.kind = EnvironmentSource::Kind::Builtin;
+  e.source.builtin = "vertical_shaft";
+  e.source.generator.reset();
+  e.timeout_s = 60.0;
+  Suite s = suiteOf({e}, 1);
+  s.environments[0].modes = {RunMode::Hybrid};
+  const auto runs = prepareRuns(s);
+  ASSERT_EQ(runs.size(), 1U);
+  const RunResult r = runOne(runs.at(0), s.sim);
+  EXPECT_NE(r.status, Status::Collided) << r.reason;
+  EXPECT_GE(r.take_offs, 1U);
+}
+
 TEST(Status, NamesRoundTrip) {
   for (int i = 0; i <= static_cast<int>(Status::Timeout); ++i) {
     const auto s = static_cast<Status>(i);

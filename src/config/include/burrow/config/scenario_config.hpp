@@ -39,4 +39,10 @@ scenario::Suite loadSuiteFile(const std::filesystem::path& path);
 void readEnvironmentOptions(const YamlNode& node, scenario::ScenarioEnvironment& env,
                             bool allow_source, const std::filesystem::path& base_dir);
 
+/// Reads the keys present under `node` (the `hybrid` mapping of an environment, schema in
+/// docs/scenarios.md "Hybrid runs") over `setup`, then validates it. Unknown keys are errors.
+/// Used by the scenario loader and by the ROS mid_level_planner_node.
+/// @throws ConfigError naming the file, line and key.
+void readHybridSetup(const YamlNode& node, scenario::HybridSetup& setup);
+
 }  // namespace burrow::config

@@ -5,9 +5,11 @@
 /// simulator's runner and the ROS `mid_level_planner_node` both drive it.
 
 #include <deque>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "burrow/core/goal.hpp"
 #include "burrow/core/position_target.hpp"
@@ -74,6 +76,17 @@ class HybridMission {
   [[nodiscard]] const std::string& stuckReason() const { return stuck_reason_; }
   [[nodiscard]] MobilityServiceMode serviceMode() const { return services_.mode(); }
   [[nodiscard]] const MissionStats& stats() const { return stats_; }
+  /// Path of the last A* replan (odometry frame [m], start first; air nodes Aerial); empty before
+  /// the first replan and after one that found no path.
+  [[nodiscard]] const std::vector<PathNode>& lastPath() const { return last_path_; }
+  /// Mission goal in the odometry frame [m] (the constructor's, or the last setGoal()).
+  [[nodiscard]] const Vec3& goal() const { return goal_odom_; }
+  /// Replaces the mission goal (odometry frame [m]); the next update() replans towards it. The
+  /// map, the terrain and the mobility service state are kept.
+  void setGoal(const Vec3& goal_odom) {
+    goal_odom_ = goal_odom;
+    next_replan_t_ = -std::numeric_limits<double>::infinity();
+  }
 
  private:
   void replan(const State& odom, const Clearance& clearance, double t,
@@ -92,6 +105,9 @@ class HybridMission {
   MobilityServices services_;
   VoxelGrid3 grid_;
   std::optional<TraversabilityLayer> layer_;  ///< of the last replan
+  /// Terrain analysis of the last replan: its per-column elevation is the mission's ground model
+  /// (steadier than the voxels: accumulated points, no free-space carving, no 0.2 m steps).
+  std::optional<terrain::TerrainMap> terrain_map_;
   std::deque<ServiceRequest> queue_;
   double next_insert_t_{0.0};
   double next_replan_t_{0.0};
@@ -102,6 +118,7 @@ class HybridMission {
   std::optional<double> no_path_since_;
   std::string stuck_reason_;
   MissionStats stats_;
+  std::vector<PathNode> last_path_;  ///< of the last replan (lastPath())
   std::vector<Vec3f> scratch_;
   std::vector<Vec3f> bottom_odom_;
   Vec3 bottom_origin_{Vec3::Zero()};

@@ -171,6 +171,29 @@ struct HybridSetup {
   double landing_lookahead_m{5.0};
   /// No path for this long: the run is Stuck [s] (> 0).
   double no_path_stuck_s{5.0};
+  /// @name Ground model of the mode decision
+  /// The ground under a path node is the terrain mapper's elevation of its column when it has
+  /// points there (steadier than the voxels: accumulated points, no free-space carving, no 0.2 m
+  /// steps), else the top of the first occupied voxel below the node with observed free cells
+  /// between; a column with neither is unseen ground.
+  ///@{
+  /// Largest change of the ground between two seen columns along the path that the wheels roll
+  /// over, on top of tan(15 deg) x their horizontal distance and a voxel for each height taken
+  /// from the map rather than the terrain [m] (>= 0; the vehicle's climbable step). Rolling, a
+  /// larger change within takeoff_lookahead_m makes the vehicle take off; flying, one within
+  /// landing_lookahead_m keeps it in the air (no landing on a block's top).
+  double max_roll_step_m{0.08};
+  /// A stretch of unseen ground is a drop when beams passed below the ground before it by more
+  /// than max_roll_step_m + a voxel, + another voxel when that ground's height is the map's (the
+  /// floor at the vehicle's level is not there: the lower floor beyond a ledge, hidden under its
+  /// edge, which the rolling planner would roll off).
+  /// Rolling, a drop beginning within this distance along the path makes the vehicle take off
+  /// [m] (> 0); flying, a drop within landing_lookahead_m keeps it in the air.
+  double unseen_ground_lookahead_m{2.0};
+  /// Shortest unseen stretch that counts as a drop [m] (> 0): shorter ones are the sampling
+  /// holes between the rings' footprints (one or two 0.2 m cells).
+  double unseen_ground_gap_m{0.6};
+  ///@}
 
   /// @throws ConfigError naming the bad field.
   void validate() const;
