@@ -111,8 +111,7 @@ ColumnView viewColumn(const VoxelGrid3& grid, const terrain::TerrainMap* tm, con
     view.free_bottom = grid.center(c).z() - 0.5 * res;
   }
   if (tm != nullptr) {
-    if (const auto i = tm->grid.indexOf(n.position.x(), n.position.y());
-        i && tm->count[*i] > 0) {
+    if (const auto i = tm->grid.indexOf(n.position.x(), n.position.y()); i && tm->count[*i] > 0) {
       const double e = tm->elevation_m[*i];
       if (std::isfinite(e) && e <= n.position.z() + 0.5 * res) {
         view.ground = GroundSample{e, 0.0};
@@ -148,9 +147,8 @@ class GroundRun {
       if (view.free_bottom < z_ - uncertainty_ - (step_ + res_)) {
         dropped_ = true;
       }
-      return dropped_ && last_arc_ <= drop_within_ && arc - last_arc_ >= drop_gap_
-                 ? Verdict::Drop
-                 : Verdict::Ok;
+      return dropped_ && last_arc_ <= drop_within_ && arc - last_arc_ >= drop_gap_ ? Verdict::Drop
+                                                                                   : Verdict::Ok;
     }
     const GroundSample& g = *view.ground;
     const double run = (xy - xy_).norm();
@@ -209,8 +207,8 @@ void HybridSetup::validate() const {
   services.validate();
   const auto positive = [](double v, const char* field) {
     if (!(std::isfinite(v) && v > 0.0)) {
-      throw ConfigError(std::string("hybrid.") + field + " must be > 0 (got " +
-                        std::to_string(v) + ")");
+      throw ConfigError(std::string("hybrid.") + field + " must be > 0 (got " + std::to_string(v) +
+                        ")");
     }
   };
   positive(replan_period_s, "replan_period_s");
@@ -224,8 +222,8 @@ void HybridSetup::validate() const {
   positive(unseen_ground_gap_m, "unseen_ground_gap_m");
   const auto non_negative = [](double v, const char* field) {
     if (!(std::isfinite(v) && v >= 0.0)) {
-      throw ConfigError(std::string("hybrid.") + field + " must be >= 0 (got " +
-                        std::to_string(v) + ")");
+      throw ConfigError(std::string("hybrid.") + field + " must be >= 0 (got " + std::to_string(v) +
+                        ")");
     }
   };
   non_negative(max_roll_step_m, "max_roll_step_m");
@@ -264,8 +262,8 @@ void HybridMission::onOdometry(const State& measured) {
   }
 }
 
-void HybridMission::onScan(const PointCloud& scan_sensor, const Transform3& T_odom_sensor,
-                           double t, std::optional<double> contact_z_odom) {
+void HybridMission::onScan(const PointCloud& scan_sensor, const Transform3& T_odom_sensor, double t,
+                           std::optional<double> contact_z_odom) {
   rolling_contact_z_ = contact_z_odom;
   if (t + 1e-9 < next_insert_t_) {
     return;
@@ -415,9 +413,8 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
       no_path_since_ = t;
     }
     if (t - *no_path_since_ >= setup_.no_path_stuck_s) {
-      setStuck(*no_path_since_,
-               "hybrid A*: " + std::string(toString(path.status)) + " for " +
-                   std::to_string(t - *no_path_since_) + " s");
+      setStuck(*no_path_since_, "hybrid A*: " + std::string(toString(path.status)) + " for " +
+                                    std::to_string(t - *no_path_since_) + " s");
     }
     return;
   }
@@ -518,8 +515,8 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
         bool blocked = false;
         for (int i = -r; i <= r && !blocked; ++i) {
           for (int j = -r; j <= r && !blocked; ++j) {
-            blocked = grid_.at(Index3(c0.x() + i, c0.y() + j, c0.z() + dir * k)) ==
-                      Occupancy::Occupied;
+            blocked =
+                grid_.at(Index3(c0.x() + i, c0.y() + j, c0.z() + dir * k)) == Occupancy::Occupied;
           }
         }
         if (blocked) {

@@ -69,7 +69,8 @@ class HybridMission {
   /// @param odom latest odometry state; empty when none yet
   /// @param bottom_cloud downward height-sensor cloud, gravity aligned (roughness before landing)
   MissionCommand update(const std::optional<State>& odom, const Clearance& clearance,
-                        PlannerStatus planner_status, double t, std::span<const Vec3f> bottom_cloud);
+                        PlannerStatus planner_status, double t,
+                        std::span<const Vec3f> bottom_cloud);
 
   /// Set while the mission cannot go on (no path, take-off vetoed): since when and why.
   [[nodiscard]] const std::optional<double>& stuckSince() const { return stuck_since_; }
