@@ -14,8 +14,12 @@ namespace {
 const std::filesystem::path kData = std::filesystem::path(BURROW_TEST_DATA_DIR) / ".." / ".." /
                                     "src" / "scenario" / "test" / "data";
 
+// One directory per test: ctest runs the cases as parallel processes, and several write files of
+// the same name.
 std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "burrow_scenario_config_test";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() / "burrow_scenario_config_test" /
+                   (info != nullptr ? info->name() : "none");
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::ofstream(p) << text;

@@ -531,9 +531,16 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
       if (dir > 0 && clearance.top_m) {
         z_target = std::min(z_target, odom.position.z() + *clearance.top_m - margin);
       }
-      if (std::abs(z_target - odom.position.z()) > 0.5 * res) {
+      // A climb or descent shorter than the fly-to tolerance would complete at once and be
+      // planned again from the same spot (under a ceiling, before a shaft): fly on towards the
+      // waypoint at this height instead, until the column above or below is free.
+      const double min_move = std::max(0.5 * res, setup_.services.fly_to_tolerance_m);
+      if (std::abs(z_target - odom.position.z()) > min_move) {
         wp->position = Vec3(odom.position.x(), odom.position.y(), z_target);
         vertical = true;
+      } else {
+        wp->position.z() = std::clamp(wp->position.z(), odom.position.z() - reachable,
+                                      odom.position.z() + reachable);
       }
     }
   }

@@ -33,7 +33,7 @@ TEST(Report, WritesJsonHtmlAndPngs) {
   suite.name = "report_test";
   suite.environments = {e, off};
   const auto runs = prepareRuns(suite);
-  const SuiteResult result = runSuite(runs, suite.sim, {.jobs = 1, .on_finished = {}});
+  const SuiteResult result = runSuite(runs, suite.sim, {.jobs = 1, .on_finished = {}, .make_observer = {}});
 
   const auto dir = std::filesystem::temp_directory_path() / "burrow_report_test";
   std::filesystem::remove_all(dir);

@@ -124,7 +124,7 @@ TEST(Runner, DisabledIsNotTestingAndABrokenRunIsIncomplete) {
   Suite s = suiteOf({off, broken});
   const auto runs = prepareRuns(s);
   ASSERT_EQ(runs.size(), 2U);
-  const SuiteResult result = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}});
+  const SuiteResult result = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}, .make_observer = {}});
   EXPECT_EQ(result.runs[0].status, Status::NotTesting);
   EXPECT_TRUE(result.runs[0].met());
   EXPECT_EQ(result.runs[1].status, Status::Incomplete);
@@ -151,8 +151,8 @@ TEST(Runner, DeterministicGivenTheSeedAndIndependentOfThreads) {
   noisy.odometry.drift_mps = 0.02;
   const Suite s = suiteOf({noisy, tinyCorridor("plain")});
   const auto runs = prepareRuns(s);
-  const SuiteResult a = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}});
-  const SuiteResult b = runSuite(runs, s.sim, {.jobs = 2, .on_finished = {}});
+  const SuiteResult a = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}, .make_observer = {}});
+  const SuiteResult b = runSuite(runs, s.sim, {.jobs = 2, .on_finished = {}, .make_observer = {}});
   ASSERT_EQ(a.runs.size(), b.runs.size());
   for (std::size_t i = 0; i < a.runs.size(); ++i) {
     EXPECT_EQ(a.runs[i].status, b.runs[i].status);
@@ -303,11 +303,13 @@ TEST(Runner, HybridCrossesTheRubbleFieldOnLessEnergyThanFlying) {
   EXPECT_LT(hybrid.energy_j, aerial.energy_j);
 }
 
-TEST(Runner, HybridClimbsInPlaceNoHigherThanTheTopClearanceAllows) {
+TEST(Runner, HybridClimbsInPlaceNoHigherThanTheTopClearanceAllowsAndFliesUpTheShaft) {
   // The suite's vertical_shaft/hybrid run (same name, seed and options as scenarios/default.yaml):
   // the mission takes off in the lower tunnel, 1.5 m before the shaft, for a path that rises up
   // it, and climbs in place under the tunnel's ceiling, which the +-15 deg rings do not see
-  // straight above; without the top-clearance bound it climbed into it.
+  // straight above; without the top-clearance bound it climbed into it. Once the bound stops
+  // the climb, it flies on at that height until the column above is free, then climbs the shaft
+  // (without that, it planned the same in-place climb from the same spot until the timeout).
   ScenarioEnvironment e = suiteStyle("vertical_shaft", sim::VerticalShaftParams{});
   e.source.kind = EnvironmentSource::Kind::Builtin;
   e.source.builtin = "vertical_shaft";
@@ -319,6 +321,7 @@ TEST(Runner, HybridClimbsInPlaceNoHigherThanTheTopClearanceAllows) {
   ASSERT_EQ(runs.size(), 1U);
   const RunResult r = runOne(runs.at(0), s.sim);
   EXPECT_NE(r.status, Status::Collided) << r.reason;
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
   EXPECT_GE(r.take_offs, 1U);
 }
 
