@@ -94,6 +94,25 @@ struct ColumnView {
   double free_bottom{0.0};
 };
 
+/// True when no voxel the map holds occupied lies within `radius` (horizontally, as a square of
+/// cells) of `xy` between heights `z_lo` and `z_hi` [m]: the column a vertical manoeuvre sweeps.
+bool columnClear(const VoxelGrid3& grid, const Vec2& xy, double z_lo, double z_hi, double radius) {
+  const double res = grid.resolution();
+  const Index3 c0 = grid.cellOf(Vec3(xy.x(), xy.y(), z_lo));
+  const Index3 c1 = grid.cellOf(Vec3(xy.x(), xy.y(), z_hi));
+  const int r = static_cast<int>(std::ceil(radius / res));
+  for (int k = c0.z(); k <= c1.z(); ++k) {
+    for (int i = -r; i <= r; ++i) {
+      for (int j = -r; j <= r; ++j) {
+        if (grid.at(Index3(c0.x() + i, c0.y() + j, k)) == Occupancy::Occupied) {
+          return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 ColumnView viewColumn(const VoxelGrid3& grid, const terrain::TerrainMap* tm, const PathNode& n) {
   const double res = grid.resolution();
   ColumnView view;
@@ -472,6 +491,14 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
           break;
         }
       }
+    }
+    // Land descends in place: the column the body sweeps down to the ground must be clear of
+    // everything the map holds (a block beside the vehicle is outside the height sensor's cone).
+    if (ground_run) {
+      const double ground_z = odom.position.z() - *clearance.bottom_m;
+      ground_run =
+          columnClear(grid_, odom.position.head<2>(), ground_z + setup_.max_roll_step_m + res,
+                      odom.position.z(), setup_.astar.clearance_m + res);
     }
     if (ground_run) {
       next_mode = MobilityMode::Ground;

@@ -124,7 +124,8 @@ TEST(Runner, DisabledIsNotTestingAndABrokenRunIsIncomplete) {
   Suite s = suiteOf({off, broken});
   const auto runs = prepareRuns(s);
   ASSERT_EQ(runs.size(), 2U);
-  const SuiteResult result = runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}, .make_observer = {}});
+  const SuiteResult result =
+      runSuite(runs, s.sim, {.jobs = 1, .on_finished = {}, .make_observer = {}});
   EXPECT_EQ(result.runs[0].status, Status::NotTesting);
   EXPECT_TRUE(result.runs[0].met());
   EXPECT_EQ(result.runs[1].status, Status::Incomplete);
@@ -323,6 +324,24 @@ TEST(Runner, HybridClimbsInPlaceNoHigherThanTheTopClearanceAllowsAndFliesUpTheSh
   EXPECT_NE(r.status, Status::Collided) << r.reason;
   EXPECT_EQ(r.status, Status::Successful) << r.reason;
   EXPECT_GE(r.take_offs, 1U);
+}
+
+TEST(Runner, HybridLandsOnlyWhereTheDescentColumnIsClear) {
+  // The suite's rubble_field/hybrid run with seed 5: the mission decided to land beside the last
+  // block, outside the height sensor's cone, and descended onto its edge. Land descends in place,
+  // so the map's column around the body must be clear down to the ground first.
+  ScenarioEnvironment e = suiteStyle("rubble_field", sim::rubbleFieldParams());
+  e.source.kind = EnvironmentSource::Kind::Builtin;
+  e.source.builtin = "rubble_field";
+  e.source.generator.reset();
+  e.timeout_s = 60.0;
+  Suite s = suiteOf({e}, 5);
+  s.environments[0].modes = {RunMode::Hybrid};
+  const auto runs = prepareRuns(s);
+  ASSERT_EQ(runs.size(), 1U);
+  const RunResult r = runOne(runs.at(0), s.sim);
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
+  EXPECT_GE(r.landings, 1U);
 }
 
 TEST(Status, NamesRoundTrip) {
