@@ -2,7 +2,7 @@
 <package format="2">
   <name>burrow_ros</name>
   <version>0.1.0</version>
-  <description>ROS 1 adapter of burrow: local planner, mobility services and simulator nodes.</description>
+  <description>ROS 1 adapter of burrow: local planner, mobility services, mid-level planner, terrain, local mapper and simulator nodes.</description>
   <maintainer email="burrow@example.org">burrow</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>cmake</buildtool_depend>

@@ -2,7 +2,10 @@
 // can debug a field log without a vehicle. Writes DIR/decisions.csv (one row per scan: decision,
 // reason, point counts, timing, and the recorded decision when the bag has /planner_status),
 // DIR/summary.json and DIR/index.html (a top view of the odometry coloured by the planner status,
-// and the summary). Compiled only with the ROS adapter (librosbag).
+// and the summary). Goal and mobility mode follow the bag's /goal and /mobility_mode as they
+// change; a cycle whose /mid_level_planner/status says use_planner = false (a hybrid mission that
+// commanded the controller directly) is not planned, as in the recorded run. Compiled only with
+// the ROS adapter (librosbag).
 
 #include <fmt/core.h>
 #include <rosbag/bag.h>
@@ -39,6 +42,7 @@ struct ReplayOptions {
   std::string bottom_topic{"/clearance/bottom"};
   std::string top_topic{"/clearance/top"};
   std::string status_topic{"/planner_status"};
+  std::string mission_topic{"/mid_level_planner/status"};
   std::string config;
   std::string odom_frame{"odom"};
   std::string body_frame{"base_link"};
@@ -147,8 +151,9 @@ int runReplay(const ReplayOptions& o) {
     fmt::print(stderr, "burrow replay: cannot open {}: {}\n", o.file, e.what());
     return 2;
   }
-  const std::vector<std::string> topics{o.cloud_topic,  o.odom_topic, o.goal_topic,  o.mode_topic,
-                                        o.bottom_topic, o.top_topic,  o.status_topic};
+  const std::vector<std::string> topics{o.cloud_topic,  o.odom_topic,   o.goal_topic,
+                                        o.mode_topic,   o.bottom_topic, o.top_topic,
+                                        o.status_topic, o.mission_topic};
   rosbag::View view(bag, rosbag::TopicQuery(topics));
   if (view.size() == 0) {
     fmt::print(stderr, "burrow replay: {} has none of the topics {}, {}\n", o.file, o.cloud_topic,
@@ -160,7 +165,9 @@ int runReplay(const ReplayOptions& o) {
   std::vector<Row> rows;
   std::vector<double> times_ms;
   std::vector<std::pair<Vec3, std::string>> track;
-  std::size_t skipped_clouds = 0, skipped_odometry = 0;
+  std::size_t skipped_clouds = 0, skipped_odometry = 0, direct_cycles = 0;
+  // The mission's direct command at this bag time: the planner did not run on its cloud.
+  std::optional<std::pair<ros::Time, std::string>> direct;
   Clearance clearance;
   std::string last_status = "waiting";
 
@@ -200,6 +207,10 @@ int runReplay(const ReplayOptions& o) {
             r ? std::optional<double>(*r) : std::nullopt;
         planner->setClearance(clearance);
       }
+    } else if (topic == o.mission_topic) {
+      if (auto msg = m.instantiate<burrow_msgs::MissionStatus>(); msg && !msg->use_planner) {
+        direct.emplace(msg->header.stamp, msg->service_mode);
+      }
     } else if (topic == o.status_topic) {
       if (auto msg = m.instantiate<burrow_msgs::PlannerStatus>()) {
         recorded[msg->header.stamp.toNSec()] = {statusName(msg->status), msg->selected};
@@ -215,6 +226,15 @@ int runReplay(const ReplayOptions& o) {
       Row row;
       row.scan = rows.size();
       row.stamp = burrow_ros::toSeconds(msg->header.stamp);
+      if (direct && direct->first == msg->header.stamp) {
+        ++direct_cycles;
+        row.status = "direct";
+        row.reason = "mobility service " + direct->second + " commanded the controller";
+        row.points_in = cloud ? cloud->size() : 0;
+        direct.reset();
+        rows.push_back(std::move(row));
+        return;
+      }
       if (!cloud) {
         ++skipped_clouds;
         row.status = "rejected";
@@ -313,6 +333,7 @@ int runReplay(const ReplayOptions& o) {
   summary["status_counts"] = counts;
   summary["skipped_clouds"] = skipped_clouds;
   summary["skipped_odometry"] = skipped_odometry;
+  summary["direct_cycles"] = direct_cycles;
   summary["planning_ms"] = {{"median", percentile(times_ms, 0.5)},
                             {"p95", percentile(times_ms, 0.95)},
                             {"max", percentile(times_ms, 1.0)}};
@@ -357,6 +378,9 @@ void registerReplayCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   sub->add_option("--odom-topic", o->odom_topic, "nav_msgs/Odometry topic")->capture_default_str();
   sub->add_option("--goal-topic", o->goal_topic, "geometry_msgs/PoseStamped goal topic")
+      ->capture_default_str();
+  sub->add_option("--mission-topic", o->mission_topic,
+                  "burrow_msgs/MissionStatus topic (hybrid runs: cycles without the planner)")
       ->capture_default_str();
   sub->add_option("--config", o->config,
                   "Local planner YAML (docs/configuration.md); default: built-in defaults");

@@ -17,12 +17,18 @@ import re
 import subprocess
 import sys
 
-REBIND = re.compile(r"typename\s+ContainerAllocator::template\s+rebind<(.+?)>::other")
+# The innermost spelling first (no further `rebind<` inside): vectors of strings nest them.
+REBIND = re.compile(r"typename\s+ContainerAllocator::template\s+rebind<((?:(?!rebind<).)+?)>::other")
 QUOTED = re.compile(r'#include "([\w.]+\.h)"')
 
 
 def fix(text, subdir):
-    text = REBIND.sub(r"typename std::allocator_traits<ContainerAllocator>::template rebind_alloc<\1>", text)
+    while True:
+        fixed = REBIND.sub(
+            r"typename std::allocator_traits<ContainerAllocator>::template rebind_alloc<\1>", text)
+        if fixed == text:
+            break
+        text = fixed
     # A copied header no longer sits next to its siblings: include them by package path.
     return QUOTED.sub(lambda m: "#include <%s/%s>" % (subdir, m.group(1)), text)
 

@@ -9,6 +9,7 @@
   <arg name="body_frame" default="base_link"/>
   <arg name="sensor_frame" default="velodyne"/>
   <arg name="max_cloud_age_s" default="0.5"/>
+  <arg name="position_target" default="position_target" doc="where the setpoint goes (planner_target when mid_level_planner_node relays it)"/>
   <node pkg="burrow_ros" type="local_planner_node" name="local_planner" output="screen">
     <rosparam command="load" file="$(arg config)" ns="config"/>
     <param name="odom_frame" value="$(arg odom_frame)"/>
@@ -19,5 +20,6 @@
     <remap from="odometry" to="$(arg odometry)"/>
     <remap from="clearance/bottom" to="$(arg clearance_bottom)"/>
     <remap from="clearance/top" to="$(arg clearance_top)"/>
+    <remap from="position_target" to="$(arg position_target)"/>
   </node>
 </launch>

@@ -1,12 +1,19 @@
 <!-- The full stack in simulation: sim_node (simulated time on /clock, LIDAR, odometry, clearances,
      tf) drives local_planner_node exactly as a vehicle would.
-     roslaunch burrow_ros sim.launch [scenario:=FILE environment:=NAME rviz:=true mobility:=true] -->
+     roslaunch burrow_ros sim.launch [scenario:=FILE environment:=NAME rviz:=true mobility:=true]
+     Hybrid: roslaunch burrow_ros sim.launch hybrid:=true goal:="[11, 0, 0.3]" runs
+     mid_level_planner_node (which embeds the mobility services) instead of mobility_services_node;
+     the local planner's setpoint then goes to planner_target and the mid-level node relays it. -->
 <launch>
   <arg name="mapper" default="false" doc="also run local_mapper_node (OctoMap of the surroundings)"/>
   <arg name="scenario" default="$(find burrow_ros)/config/sim_corridor.yaml"/>
   <arg name="environment" default="short_corridor"/>
   <arg name="lockstep" default="true" doc="wait for the planner after every cloud"/>
-  <arg name="mobility" default="false" doc="also run mobility_services_node (call its services to move)"/>
+  <arg name="mobility" default="false" doc="also run mobility_services_node (call its services to move); not with hybrid"/>
+  <arg name="hybrid" default="false" doc="run mid_level_planner_node (hybrid A*, hybrid client, mobility services)"/>
+  <arg name="goal" default="" doc="hybrid: mission goal [x, y, z] in odom (empty: wait for mission_goal; until it comes nobody commands the vehicle and the lockstep simulator waits lockstep_timeout_s per cloud)"/>
+  <arg name="hybrid_config" default="$(find burrow_ros)/config/mid_level_planner.yaml" doc="the hybrid: section (docs/scenarios.md)"/>
+  <arg name="terrain" default="false" doc="also run terrain_node (traversability grid)"/>
   <arg name="rviz" default="false"/>
   <param name="/use_sim_time" value="true"/>
 
@@ -17,8 +24,19 @@
   </node>
   <include file="$(find burrow_ros)/launch/local_planner.launch">
     <arg name="cloud" value="velodyne_points"/>
+    <arg name="position_target" value="$(eval 'planner_target' if arg('hybrid') else 'position_target')"/>
   </include>
-  <node if="$(arg mobility)" pkg="burrow_ros" type="mobility_services_node" name="mobility_services" output="screen"/>
+  <node if="$(eval arg('mobility') and not arg('hybrid'))" pkg="burrow_ros" type="mobility_services_node" name="mobility_services" output="screen"/>
+  <node if="$(arg hybrid)" pkg="burrow_ros" type="mid_level_planner_node" name="mid_level_planner" output="screen">
+    <rosparam command="load" file="$(arg hybrid_config)" ns="config"/>
+    <rosparam if="$(eval arg('goal') != '')" param="goal" subst_value="true">$(arg goal)</rosparam>
+    <!-- one cycle per cloud: the lockstep simulator waits for the setpoint of each cloud -->
+    <param name="rate_hz" value="0"/>
+    <remap from="cloud" to="velodyne_points"/>
+  </node>
+  <node if="$(arg terrain)" pkg="burrow_ros" type="terrain_node" name="terrain" output="screen">
+    <remap from="cloud" to="velodyne_points"/>
+  </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find burrow_ros)/rviz/burrow.rviz"/>
   <node if="$(arg mapper)" pkg="burrow_ros" type="local_mapper_node" name="local_mapper" output="screen">
     <remap from="cloud" to="velodyne_points"/>

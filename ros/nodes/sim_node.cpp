@@ -5,9 +5,12 @@
 // The world, sensors and vehicle are those of burrow::sim / burrow::scenario: an environment of a
 // scenario file (~scenario, ~environment), or a built-in environment by name. Odometry is perfect
 // (the odometry frame is the world frame). With ~lockstep (default) the simulator waits after
-// each cloud for the planner's status with that stamp (up to ~lockstep_timeout_s of wall time), so
-// a run does not depend on the speed of the machine; ~real_time_factor paces it otherwise.
+// each cloud for the planner's status with that stamp (up to ~lockstep_timeout_s of wall time), and
+// for the mid-level planner's status too once one runs (mid_level_planner_node with ~rate_hz 0 has
+// one cycle per cloud), so a run does not depend on the speed of the machine; ~real_time_factor
+// paces it otherwise.
 
+#include <burrow_msgs/MissionStatus.h>
 #include <burrow_msgs/PlannerStatus.h>
 #include <burrow_msgs/PositionTarget.h>
 #include <ros/callback_queue.h>
@@ -110,6 +113,7 @@ class SimNode {
     status_pub_ = pnh.advertise<std_msgs::String>("status", 1, /*latch=*/true);
     target_sub_ = nh.subscribe("position_target", 10, &SimNode::onTarget, this);
     planner_sub_ = nh.subscribe("planner_status", 10, &SimNode::onPlannerStatus, this);
+    mission_sub_ = nh.subscribe("mid_level_planner/status", 10, &SimNode::onMissionStatus, this);
 
     geometry_msgs::TransformStamped tf;
     burrow_ros::toMessage(T_body_sensor_, start.stamp, frames_.body, frames_.sensor, tf);
@@ -198,10 +202,17 @@ class SimNode {
     ack_expects_target_ = msg->status != burrow_msgs::PlannerStatus::WAITING;
   }
 
+  void onMissionStatus(const burrow_msgs::MissionStatus::ConstPtr& msg) {
+    last_mission_ = msg->header.stamp;
+  }
+
   /// The planner answered the cloud at `stamp`: its status arrived, and its setpoint too unless it
-  /// was Waiting (status and setpoint travel on different connections).
-  [[nodiscard]] bool answered(const ros::Time& stamp) const {
-    return last_ack_ >= stamp && (!ack_expects_target_ || last_target_stamp_ >= stamp);
+  /// was Waiting (status and setpoint travel on different connections); and the mid-level
+  /// planner's status, when one runs and has started cycling (it needs a mission goal first).
+  [[nodiscard]] bool answered(const ros::Time& stamp) {
+    const bool mission = !last_mission_.isZero() && mission_sub_.getNumPublishers() > 0;
+    return last_ack_ >= stamp && (!ack_expects_target_ || last_target_stamp_ >= stamp) &&
+           (!mission || last_mission_ >= stamp);
   }
 
   void publishClock(double t) {
@@ -303,9 +314,10 @@ class SimNode {
   bool shutdown_on_finish_{false};
   ros::Time last_ack_{0, 0};
   ros::Time last_target_stamp_{0, 0};
+  ros::Time last_mission_{0, 0};
   bool ack_expects_target_{false};
   ros::Publisher clock_pub_, cloud_pub_, odom_pub_, bottom_pub_, top_pub_, status_pub_;
-  ros::Subscriber target_sub_, planner_sub_;
+  ros::Subscriber target_sub_, planner_sub_, mission_sub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };

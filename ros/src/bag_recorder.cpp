@@ -33,6 +33,9 @@ struct BagRecorder::Impl {
   std::string planner_kind;
   bool started{false};
   visualization_msgs::MarkerArray markers;
+  burrow::Goal written_goal;  ///< last goal and mode on the bag
+  burrow::MobilityMode written_mode{burrow::MobilityMode::Ground};
+  std::optional<burrow::MobilityServiceMode> written_service;
 
   template <class M>
   void write(const std::string& topic, double t_sim, const M& msg) {
@@ -45,12 +48,53 @@ struct BagRecorder::Impl {
     tf.transforms.resize(1);
     toMessage(T_body_sensor, t + kBagTimeOffsetS, frames.body, frames.sensor, tf.transforms[0]);
     write("/tf_static", t, tf);
-    geometry_msgs::PoseStamped g;
-    toMessage(goal, t + kBagTimeOffsetS, frames, g);
-    write(topics.goal, t, g);
-    std_msgs::String m;
-    m.data = std::string(burrow::toString(mode));
-    write(topics.mobility_mode, t, m);
+    writeGoal(t, goal);
+    writeMode(t, mode);
+  }
+
+  void writeGoal(double t, const burrow::Goal& g) {
+    geometry_msgs::PoseStamped msg;
+    toMessage(g, t + kBagTimeOffsetS, frames, msg);
+    write(topics.goal, t, msg);
+    written_goal = g;
+  }
+
+  void writeMode(double t, burrow::MobilityMode m) {
+    std_msgs::String msg;
+    msg.data = std::string(burrow::toString(m));
+    write(topics.mobility_mode, t, msg);
+    written_mode = m;
+  }
+
+  /// Goal and mode the planner had this cycle, when they differ from the last written (exact
+  /// comparison: the replay must see bit-identical inputs).
+  void writePlannerInputs(const burrow::scenario::CycleView& v) {
+    const burrow::Goal& g = v.planner_goal;
+    if (g.frame != written_goal.frame || g.position != written_goal.position) {
+      writeGoal(v.t, g);
+    }
+    if (v.planner_mode != written_mode) {
+      writeMode(v.t, v.planner_mode);
+    }
+  }
+
+  void writeMission(const burrow::scenario::CycleView& v) {
+    if (!v.service_mode) {
+      return;
+    }
+    burrow_msgs::MissionStatus status;
+    const std::optional<std::string> stuck =
+        v.mission_stuck_reason.empty() ? std::nullopt
+                                       : std::optional<std::string>(v.mission_stuck_reason);
+    toMessage(v.t + kBagTimeOffsetS, v.planner_ran, *v.service_mode, v.command.mobility_mode,
+              v.planner_goal, stuck, frames, status);
+    write(topics.mission_status, v.t, status);
+    if (v.service_mode != written_service) {
+      std_msgs::String m;
+      m.data = std::string(burrow::toString(*v.service_mode));
+      write(topics.service_mode, v.t, m);
+      written_service = v.service_mode;
+    }
   }
 };
 
@@ -91,7 +135,19 @@ void BagRecorder::onCycle(const burrow::scenario::CycleView& v) {
   shifted.stamp = stamp;
   toMessage(shifted, s.frames.sensor, cloud);
   s.write(s.topics.cloud, v.t, cloud);
+  s.writePlannerInputs(v);
+  s.writeMission(v);
 
+  if (!v.planner_ran) {
+    // The mission commanded the controller directly; the planner saw neither the cloud nor the
+    // goal, so there is no decision to record.
+    burrow_msgs::PositionTarget target;
+    burrow::PositionTarget t = v.command;
+    t.stamp = stamp;
+    toMessage(t, s.frames, target);
+    s.write(s.topics.position_target, v.t, target);
+    return;
+  }
   const std::string planning_frame =
       v.plan.target.xy_frame == burrow::Frame::Odometry ? s.frames.odom : s.frames.stabilized;
   burrow_msgs::PlannerStatus status;

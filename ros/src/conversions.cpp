@@ -649,6 +649,151 @@ void toMessage(const burrow::Transform3& T_a_b, double stamp, const std::string&
   msg.transform.rotation.z = q.z();
 }
 
+void toMessage(double stamp, bool use_planner, burrow::MobilityServiceMode service_mode,
+               burrow::MobilityMode mobility_mode, const burrow::Goal& goal,
+               const std::optional<std::string>& stuck_reason, const FrameNames& frames,
+               burrow_msgs::MissionStatus& msg) {
+  msg.header.stamp = toRosTime(stamp);
+  msg.header.frame_id = frames.odom;
+  msg.use_planner = use_planner;
+  msg.service_mode = std::string(burrow::toString(service_mode));
+  msg.mobility_mode = std::string(burrow::toString(mobility_mode));
+  msg.goal = point(goal.position);
+  msg.goal_frame = frames.name(goal.frame);
+  msg.stuck = stuck_reason.has_value();
+  msg.stuck_reason = stuck_reason.value_or(std::string());
+}
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+
+std::int8_t toOccupancy(burrow::terrain::TerrainClass terrain_class) {
+  using burrow::terrain::TerrainClass;
+  switch (terrain_class) {
+    case TerrainClass::Easy:
+      return 0;
+    case TerrainClass::Difficult:
+      return 50;
+    case TerrainClass::Untraversable:
+      return 100;
+    case TerrainClass::Unknown:
+      break;
+  }
+  return -1;
+}
+
+Result<burrow::terrain::TerrainClass> terrainClassFromOccupancy(std::int8_t value) {
+  using burrow::terrain::TerrainClass;
+  switch (value) {
+    case 0:
+      return TerrainClass::Easy;
+    case 50:
+      return TerrainClass::Difficult;
+    case 100:
+      return TerrainClass::Untraversable;
+    case -1:
+      return TerrainClass::Unknown;
+    default:
+      return std::unexpected("occupancy " + std::to_string(value) +
+                             " is not a terrain class (0, 50, 100 or -1)");
+  }
+}
+
+void toMessage(const burrow::terrain::TerrainMap& map, double stamp, const std::string& frame_id,
+               double origin_z_m, nav_msgs::OccupancyGrid& msg) {
+  const auto& g = map.grid;
+  msg.header.stamp = toRosTime(stamp);
+  msg.header.frame_id = frame_id;
+  msg.info.map_load_time = msg.header.stamp;
+  msg.info.resolution = static_cast<float>(g.resolution_m);
+  msg.info.width = g.cols;
+  msg.info.height = g.rows;
+  msg.info.origin.position.x = g.origin_x_m;
+  msg.info.origin.position.y = g.origin_y_m;
+  msg.info.origin.position.z = std::isfinite(origin_z_m) ? origin_z_m : 0.0;
+  msg.info.origin.orientation.w = 1.0;
+  msg.info.origin.orientation.x = msg.info.origin.orientation.y = msg.info.origin.orientation.z =
+      0.0;
+  const std::size_t n = g.cellCount();
+  msg.data.assign(n, -1);
+  for (std::size_t i = 0; i < n && i < map.cls.size(); ++i) {
+    msg.data[i] = toOccupancy(map.cls[i]);
+  }
+}
+
+void toMessage(const burrow::terrain::TerrainMap& map, double stamp, const std::string& frame_id,
+               sensor_msgs::PointCloud2& msg) {
+  msg.header.stamp = toRosTime(stamp);
+  msg.header.frame_id = frame_id;
+  msg.fields.clear();
+  const char* names[] = {"x", "y", "z", "elevation", "roughness", "slope", "class", "cost"};
+  std::uint32_t offset = 0;
+  for (const char* name : names) {
+    addField(msg, name, offset, PointField::FLOAT32);
+    offset += 4;
+  }
+  msg.is_bigendian = false;
+  msg.point_step = offset;
+  msg.height = 1;
+  msg.is_dense = false;
+  msg.data.clear();
+  const auto& g = map.grid;
+  const auto at = [](const std::vector<float>& layer, std::size_t i) {
+    return i < layer.size() ? layer[i] : std::numeric_limits<float>::quiet_NaN();
+  };
+  std::uint32_t count = 0;
+  for (std::uint32_t row = 0; row < g.rows; ++row) {
+    for (std::uint32_t col = 0; col < g.cols; ++col) {
+      const std::size_t i = g.index(col, row);
+      const float elevation = at(map.elevation_m, i);
+      if (!std::isfinite(elevation)) {
+        continue;  // no ground point in the cell
+      }
+      const burrow::Vec2 c = g.cellCentre(col, row);
+      const float plane = at(map.plane_z_m, i);
+      const float values[] = {
+          static_cast<float>(c.x()),
+          static_cast<float>(c.y()),
+          std::isfinite(plane) ? plane : elevation,
+          elevation,
+          at(map.roughness_m2, i),
+          at(map.slope_rad, i),
+          static_cast<float>(i < map.cls.size() ? static_cast<int>(map.cls[i]) : 0),
+          at(map.cost, i)};
+      const std::size_t base = msg.data.size();
+      msg.data.resize(base + msg.point_step);
+      std::memcpy(msg.data.data() + base, values, sizeof values);
+      ++count;
+    }
+  }
+  msg.width = count;
+  msg.row_step = msg.point_step * msg.width;
+}
+
+void toMessage(std::span<const burrow::PathNode> path, double stamp, const std::string& frame_id,
+               nav_msgs::Path& msg) {
+  msg.header.stamp = toRosTime(stamp);
+  msg.header.frame_id = frame_id;
+  msg.poses.resize(path.size());
+  double yaw = 0.0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (i + 1 < path.size()) {
+      const burrow::Vec3 d = path[i + 1].position - path[i].position;
+      if (d.head<2>().norm() > 1e-9) {
+        yaw = std::atan2(d.y(), d.x());
+      }
+    }
+    auto& pose = msg.poses[i];
+    pose.header = msg.header;
+    pose.pose.position = point(path[i].position);
+    pose.pose.orientation.w = std::cos(0.5 * yaw);
+    pose.pose.orientation.x = 0.0;
+    pose.pose.orientation.y = 0.0;
+    pose.pose.orientation.z = std::sin(0.5 * yaw);
+  }
+}
+
+#endif
+
 Result<double> checkStamp(double stamp, double now, double max_age_s) {
   if (!std::isfinite(stamp) || stamp <= 0.0) {
     return std::unexpected("no valid stamp");

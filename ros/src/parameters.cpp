@@ -3,8 +3,19 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "burrow/config/yaml_node.hpp"
+#include "burrow/core/error.hpp"
+#include "burrow/core/transform.hpp"
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+#include "burrow/config/terrain_config.hpp"
+#endif
+#ifdef BURROW_ROS_HAS_SCENARIO
+#include "burrow/config/scenario_config.hpp"
+#endif
 
 namespace burrow_ros {
 namespace {
@@ -22,6 +33,20 @@ std::string quote(const std::string& s) {
     }
   }
   return out + "\"";
+}
+
+/// Calls `read(node)` for the YAML of `~config_file` (a file) and then of `~config` (a parameter
+/// tree), each when present.
+template <class Read>
+void readConfigSources(const ros::NodeHandle& pnh, Read&& read) {
+  std::string file;
+  if (pnh.getParam("config_file", file) && !file.empty()) {
+    read(burrow::config::YamlNode::loadFile(file));
+  }
+  XmlRpc::XmlRpcValue tree;
+  if (pnh.getParam("config", tree)) {
+    read(burrow::config::YamlNode::loadString(toYaml(tree), "param " + pnh.resolveName("config")));
+  }
 }
 
 }  // namespace
@@ -109,5 +134,71 @@ burrow::MobilityServicesParams readMobilityParams(const ros::NodeHandle& pnh) {
   p.validate();
   return p;
 }
+
+burrow::Transform3 readSensorPose(const ros::NodeHandle& pnh) {
+  std::vector<double> pose;  // x y z roll pitch yaw of the sensor on the body [m, rad]
+  if (!pnh.getParam("sensor_pose", pose)) {
+    return burrow::Transform3::Identity();
+  }
+  if (pose.size() != 6) {
+    throw burrow::ConfigError("~sensor_pose must be [x, y, z, roll, pitch, yaw] (got " +
+                              std::to_string(pose.size()) + " values)");
+  }
+  for (const double v : pose) {
+    if (!std::isfinite(v)) {
+      throw burrow::ConfigError("~sensor_pose must be finite");
+    }
+  }
+  return burrow::makeTransform({pose[3], pose[4], pose[5]},
+                               burrow::Vec3(pose[0], pose[1], pose[2]));
+}
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+burrow::terrain::TerrainMapperParams readTerrainMapperParams(const ros::NodeHandle& pnh) {
+  burrow::terrain::TerrainMapperParams p;
+  burrow::config::TerrainConfig analysis;
+  analysis.analysis = p.analysis;
+  readConfigSources(pnh, [&](const burrow::config::YamlNode& node) {
+    analysis = burrow::config::loadTerrainConfig(node, analysis);
+  });
+  p.analysis = analysis.analysis;
+  const ros::NodeHandle m(pnh, "mapper");
+  m.param("min_dz_m", p.min_dz_m, p.min_dz_m);
+  m.param("max_dz_m", p.max_dz_m, p.max_dz_m);
+  m.param("window_half_size_m", p.window_half_size_m, p.window_half_size_m);
+  int max_scans = static_cast<int>(p.max_scans);
+  int max_points = static_cast<int>(p.max_points);
+  m.param("max_scans", max_scans, max_scans);
+  m.param("max_points", max_points, max_points);
+  if (max_scans < 1 || max_points < 1) {
+    throw burrow::ConfigError("~mapper/max_scans and ~mapper/max_points must be >= 1");
+  }
+  p.max_scans = static_cast<std::size_t>(max_scans);
+  p.max_points = static_cast<std::size_t>(max_points);
+  m.param("inflate_untraversable_m", p.inflate_untraversable_m, p.inflate_untraversable_m);
+  p.validate();
+  return p;
+}
+#endif
+
+#ifdef BURROW_ROS_HAS_SCENARIO
+burrow::scenario::HybridSetup readHybridSetup(const ros::NodeHandle& pnh) {
+  burrow::scenario::HybridSetup setup;
+  readConfigSources(pnh, [&](const burrow::config::YamlNode& node) {
+    if (node.isNull()) {
+      return;
+    }
+    if (!node.isMap()) {
+      node.fail("", "expected a mapping with a 'hybrid' section");
+    }
+    node.rejectUnknownKeys({"hybrid"});
+    if (auto h = node.optionalChild("hybrid")) {
+      burrow::config::readHybridSetup(*h, setup);
+    }
+  });
+  setup.validate();
+  return setup;
+}
+#endif
 
 }  // namespace burrow_ros

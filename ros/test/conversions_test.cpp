@@ -4,11 +4,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "burrow/core/transform.hpp"
+#ifdef BURROW_ROS_HAS_TERRAIN
+#include "burrow/terrain/terrain_mapper.hpp"
+#endif
 
 namespace {
 
@@ -356,5 +364,223 @@ TEST(StampCheck, StaleAndFutureStampsAreRejected) {
   EXPECT_FALSE(burrow_ros::checkStamp(std::nan(""), 11.0, 0.5));
   EXPECT_TRUE(burrow_ros::checkStamp(1.0, 1000.0, 0.0));  // disabled
 }
+
+TEST(MissionStatusConversion, CarriesTheDecisionOfTheCycle) {
+  const burrow_ros::FrameNames frames;
+  burrow_msgs::MissionStatus msg;
+  toMessage(7.5, true, burrow::MobilityServiceMode::FlyTo, burrow::MobilityMode::Aerial,
+            burrow::Goal::inOdometry(burrow::Vec3(3.0, -1.0, 1.5)), std::nullopt, frames, msg);
+  EXPECT_DOUBLE_EQ(msg.header.stamp.toSec(), 7.5);
+  EXPECT_EQ(msg.header.frame_id, "odom");
+  EXPECT_TRUE(msg.use_planner);
+  EXPECT_EQ(msg.service_mode, "fly_to");
+  EXPECT_EQ(msg.mobility_mode, "aerial");
+  EXPECT_EQ(msg.goal_frame, "odom");
+  EXPECT_DOUBLE_EQ(msg.goal.x, 3.0);
+  EXPECT_DOUBLE_EQ(msg.goal.y, -1.0);
+  EXPECT_DOUBLE_EQ(msg.goal.z, 1.5);
+  EXPECT_FALSE(msg.stuck);
+  EXPECT_TRUE(msg.stuck_reason.empty());
+  toMessage(8.0, false, burrow::MobilityServiceMode::TakeOff, burrow::MobilityMode::Aerial,
+            burrow::Goal::wallFollowing(), std::string("hybrid client: top clearance"), frames,
+            msg);
+  EXPECT_FALSE(msg.use_planner);
+  EXPECT_EQ(msg.service_mode, "take_off");
+  EXPECT_EQ(msg.goal_frame, "base_stabilized");
+  EXPECT_TRUE(msg.stuck);
+  EXPECT_EQ(msg.stuck_reason, "hybrid client: top clearance");
+}
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+
+using burrow::terrain::TerrainClass;
+
+TEST(TerrainConversion, ClassesMapToOccupancyValuesAndBack) {
+  EXPECT_EQ(burrow_ros::toOccupancy(TerrainClass::Easy), 0);
+  EXPECT_EQ(burrow_ros::toOccupancy(TerrainClass::Difficult), 50);
+  EXPECT_EQ(burrow_ros::toOccupancy(TerrainClass::Untraversable), 100);
+  EXPECT_EQ(burrow_ros::toOccupancy(TerrainClass::Unknown), -1);
+  for (const auto c : {TerrainClass::Unknown, TerrainClass::Easy, TerrainClass::Difficult,
+                       TerrainClass::Untraversable}) {
+    const auto back = burrow_ros::terrainClassFromOccupancy(burrow_ros::toOccupancy(c));
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(*back, c);
+  }
+  for (const std::int8_t v : {1, 49, 99, -2, 127}) {
+    const auto bad = burrow_ros::terrainClassFromOccupancy(v);
+    ASSERT_FALSE(bad) << int{v};
+    EXPECT_NE(bad.error().find(std::to_string(v)), std::string::npos) << bad.error();
+  }
+}
+
+/// A 4 x 3 map at 0.5 m from (-1, 2): one cell of each class, the rest without points.
+burrow::terrain::TerrainMap smallMap() {
+  burrow::terrain::GridSpec spec;
+  spec.resolution_m = 0.5;
+  spec.origin_x_m = -1.0;
+  spec.origin_y_m = 2.0;
+  spec.cols = 4;
+  spec.rows = 3;
+  burrow::terrain::TerrainMap map;
+  map.reset(spec);
+  const auto set = [&](std::uint32_t col, std::uint32_t row, TerrainClass c, float z, bool plane,
+                       float cost) {
+    const std::size_t i = spec.index(col, row);
+    map.cls[i] = c;
+    map.count[i] = 10;
+    map.elevation_m[i] = z;
+    if (plane) {
+      map.plane_z_m[i] = z + 0.01F;
+      map.roughness_m2[i] = 1e-4F;
+      map.slope_rad[i] = 0.1F;
+    }
+    map.cost[i] = cost;
+  };
+  set(0, 0, TerrainClass::Easy, 0.1F, true, 0.0F);
+  set(3, 0, TerrainClass::Difficult, 0.2F, true, 0.5F);
+  set(1, 2, TerrainClass::Untraversable, 0.6F, true, burrow::terrain::kUntraversableCost);
+  set(2, 1, TerrainClass::Unknown, 0.3F, false, std::numeric_limits<float>::quiet_NaN());
+  return map;
+}
+
+TEST(TerrainConversion, OccupancyGridHasTheMapsCellsRowMajorFromTheMinCorner) {
+  const auto map = smallMap();
+  nav_msgs::OccupancyGrid msg;
+  toMessage(map, 4.0, "odom", -0.25, msg);
+  EXPECT_EQ(msg.header.frame_id, "odom");
+  EXPECT_DOUBLE_EQ(msg.header.stamp.toSec(), 4.0);
+  EXPECT_FLOAT_EQ(msg.info.resolution, 0.5F);
+  EXPECT_EQ(msg.info.width, 4U);
+  EXPECT_EQ(msg.info.height, 3U);
+  EXPECT_DOUBLE_EQ(msg.info.origin.position.x, -1.0);
+  EXPECT_DOUBLE_EQ(msg.info.origin.position.y, 2.0);
+  EXPECT_DOUBLE_EQ(msg.info.origin.position.z, -0.25);
+  EXPECT_DOUBLE_EQ(msg.info.origin.orientation.w, 1.0);
+  ASSERT_EQ(msg.data.size(), 12U);
+  // OccupancyGrid: index = row * width + col, (col, row) = (0, 0) at the origin.
+  EXPECT_EQ(msg.data[0 * 4 + 0], 0);
+  EXPECT_EQ(msg.data[0 * 4 + 3], 50);
+  EXPECT_EQ(msg.data[2 * 4 + 1], 100);
+  EXPECT_EQ(msg.data[1 * 4 + 2], -1);
+  EXPECT_EQ(std::count(msg.data.begin(), msg.data.end(), -1), 12 - 3);
+  // A cell's centre maps back to the same cell through the message's geometry.
+  const auto& g = map.grid;
+  const burrow::Vec2 c = g.cellCentre(1, 2);
+  const auto col = static_cast<int>(std::floor((c.x() - msg.info.origin.position.x) / 0.5));
+  const auto row = static_cast<int>(std::floor((c.y() - msg.info.origin.position.y) / 0.5));
+  EXPECT_EQ(msg.data[row * 4 + col], 100);
+  toMessage(map, 4.0, "odom", std::nan(""), msg);
+  EXPECT_DOUBLE_EQ(msg.info.origin.position.z, 0.0);
+}
+
+TEST(TerrainConversion, CellsCloudHasOnePointPerCellWithGroundPoints) {
+  const auto map = smallMap();
+  sensor_msgs::PointCloud2 msg;
+  toMessage(map, 4.0, "odom", msg);
+  EXPECT_EQ(msg.header.frame_id, "odom");
+  ASSERT_EQ(msg.fields.size(), 8U);
+  EXPECT_EQ(msg.point_step, 32U);
+  EXPECT_EQ(msg.height, 1U);
+  ASSERT_EQ(msg.width, 4U);
+  ASSERT_EQ(msg.data.size(), 4U * 32U);
+  EXPECT_EQ(msg.row_step, 4U * 32U);
+  // The xyz fields read like any cloud.
+  const auto xyz = fromMessage(msg);
+  ASSERT_TRUE(xyz) << xyz.error();
+  ASSERT_EQ(xyz->size(), 4U);
+  std::map<int, std::array<float, 8>> by_class;
+  for (std::uint32_t i = 0; i < msg.width; ++i) {
+    std::array<float, 8> v{};
+    std::memcpy(v.data(), msg.data.data() + i * msg.point_step, 32);
+    by_class[static_cast<int>(v[6])] = v;
+  }
+  ASSERT_EQ(by_class.size(), 4U);
+  const auto& easy = by_class.at(1);
+  EXPECT_FLOAT_EQ(easy[0], -0.75F);  // centre of (0, 0)
+  EXPECT_FLOAT_EQ(easy[1], 2.25F);
+  EXPECT_FLOAT_EQ(easy[2], 0.11F);  // the plane
+  EXPECT_FLOAT_EQ(easy[3], 0.1F);   // the mean elevation
+  EXPECT_FLOAT_EQ(easy[4], 1e-4F);
+  EXPECT_FLOAT_EQ(easy[5], 0.1F);
+  EXPECT_EQ(easy[7], 0.0F);
+  EXPECT_FLOAT_EQ(by_class.at(2)[7], 0.5F);
+  EXPECT_TRUE(std::isinf(by_class.at(3)[7]));
+  EXPECT_FLOAT_EQ(by_class.at(3)[0], -0.25F);  // (1, 2)
+  EXPECT_FLOAT_EQ(by_class.at(3)[1], 3.25F);
+  const auto& unknown = by_class.at(0);  // points but no plane: z is the elevation, NaN fields
+  EXPECT_FLOAT_EQ(unknown[2], 0.3F);
+  EXPECT_TRUE(std::isnan(unknown[4]));
+  EXPECT_TRUE(std::isnan(unknown[5]));
+  EXPECT_TRUE(std::isnan(unknown[7]));
+}
+
+TEST(TerrainConversion, AnalysedFlatGroundIsEasyAndUnseenGroundUnknown) {
+  // The real pipeline: a dense flat patch at z = 0 from x = 1 to 3, y = -1 to 1, analysed by the
+  // terrain mapper; the grid marks the patch easy and the rest of the window unknown.
+  burrow::terrain::TerrainMapper mapper;
+  std::vector<burrow::Vec3f> points;
+  for (double x = 1.0; x < 3.0; x += 0.02) {
+    for (double y = -1.0; y < 1.0; y += 0.02) {
+      points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.0F);
+    }
+  }
+  mapper.insertScan(points, burrow::Vec3(0.0, 0.0, 0.5));
+  const auto map = mapper.analyze();
+  ASSERT_TRUE(map) << map.error().message;
+  nav_msgs::OccupancyGrid msg;
+  toMessage(*map, 1.0, "odom", 0.0, msg);
+  int easy = 0, unknown = 0;
+  for (std::uint32_t row = 0; row < msg.info.height; ++row) {
+    for (std::uint32_t col = 0; col < msg.info.width; ++col) {
+      const double x = msg.info.origin.position.x + (col + 0.5) * msg.info.resolution;
+      const double y = msg.info.origin.position.y + (row + 0.5) * msg.info.resolution;
+      const std::int8_t v = msg.data[row * msg.info.width + col];
+      const bool inside = x > 1.2 && x < 2.8 && y > -0.8 && y < 0.8;
+      const bool outside = x < 0.8 || x > 3.2 || y < -1.2 || y > 1.2;
+      if (inside) {
+        EXPECT_EQ(v, 0) << "(" << x << ", " << y << ")";
+        easy += v == 0;
+      } else if (outside) {
+        EXPECT_EQ(v, -1) << "(" << x << ", " << y << ")";
+        unknown += v == -1;
+      }
+    }
+  }
+  EXPECT_GT(easy, 40);
+  EXPECT_GT(unknown, 100);
+}
+
+TEST(PathConversion, PosesAtTheNodesFacingTheNextOne) {
+  std::vector<burrow::PathNode> path(4);
+  path[0].position = {0.0, 0.0, 0.2};
+  path[1].position = {1.0, 0.0, 0.2};
+  path[2].position = {1.0, 1.0, 0.2};
+  path[3].position = {1.0, 1.0, 1.0};  // straight up: keeps the previous heading
+  path[3].mode = burrow::MobilityMode::Aerial;
+  nav_msgs::Path msg;
+  toMessage(path, 3.0, "odom", msg);
+  EXPECT_EQ(msg.header.frame_id, "odom");
+  ASSERT_EQ(msg.poses.size(), 4U);
+  const auto yawOf = [](const geometry_msgs::Quaternion& q) {
+    EXPECT_NEAR(q.x, 0.0, 1e-12);
+    EXPECT_NEAR(q.y, 0.0, 1e-12);
+    EXPECT_NEAR(q.w * q.w + q.z * q.z, 1.0, 1e-12);
+    return 2.0 * std::atan2(q.z, q.w);
+  };
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(msg.poses[i].header.frame_id, "odom");
+    EXPECT_DOUBLE_EQ(msg.poses[i].pose.position.x, path[i].position.x());
+    EXPECT_DOUBLE_EQ(msg.poses[i].pose.position.y, path[i].position.y());
+    EXPECT_DOUBLE_EQ(msg.poses[i].pose.position.z, path[i].position.z());
+  }
+  EXPECT_NEAR(yawOf(msg.poses[0].pose.orientation), 0.0, 1e-12);
+  EXPECT_NEAR(yawOf(msg.poses[1].pose.orientation), M_PI / 2, 1e-12);
+  EXPECT_NEAR(yawOf(msg.poses[2].pose.orientation), M_PI / 2, 1e-12);
+  EXPECT_NEAR(yawOf(msg.poses[3].pose.orientation), M_PI / 2, 1e-12);
+  toMessage(std::vector<burrow::PathNode>{}, 3.0, "odom", msg);
+  EXPECT_TRUE(msg.poses.empty());
+}
+
+#endif
 
 }  // namespace

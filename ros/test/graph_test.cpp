@@ -1,16 +1,21 @@
 // Integration tests against a real ROS master (run_with_master.sh starts and stops it): the nodes
 // run as child processes and the test talks to them over topics and services.
 
+#include <burrow_msgs/MissionStatus.h>
 #include <burrow_msgs/MobilityService.h>
 #include <burrow_msgs/PlannerStatus.h>
 #include <burrow_msgs/PositionTarget.h>
 #include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <signal.h>
 #include <std_msgs/String.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -138,6 +143,62 @@ sensor_msgs::PointCloud2 tunnelCloud(double stamp, const burrow::SyntheticScene&
   burrow_ros::toMessage(cloud, "velodyne", msg);
   return msg;
 }
+
+/// A scan of `scene` from `T_world_sensor` (odometry = world), in the sensor frame.
+sensor_msgs::PointCloud2 scanFrom(double stamp, const burrow::SyntheticScene& scene,
+                                  const burrow::Transform3& T_world_sensor) {
+  const burrow::PointCloud cloud = burrow::syntheticScan(scene, T_world_sensor, {}, 1, stamp);
+  sensor_msgs::PointCloud2 msg;
+  burrow_ros::toMessage(cloud, "velodyne", msg);
+  return msg;
+}
+
+/// Continuous odometry at 100 Hz along a trajectory: each publish() sends the states from the last
+/// one sent up to `now`, so a node's odometry never has a gap (a gap resets the maps).
+class OdometryStream {
+ public:
+  OdometryStream(ros::Publisher& pub, std::function<burrow::Vec3(double)> position)
+      : pub_(pub), position_(std::move(position)) {}
+  void publish(const ros::Time& now) {
+    const burrow_ros::FrameNames frames;
+    double t = last_ > 0.0 ? last_ + 0.01 : now.toSec() - 0.3;
+    for (; t <= now.toSec() + 1e-9; t += 0.01) {
+      burrow::State s;
+      s.stamp = t;
+      s.position = position_(t);
+      s.velocity = (position_(t + 0.005) - position_(t - 0.005)) / 0.01;
+      nav_msgs::Odometry msg;
+      burrow_ros::toMessage(s, frames, msg);
+      pub_.publish(msg);
+      last_ = t;
+    }
+  }
+  [[nodiscard]] burrow::Vec3 at(double t) const { return position_(t); }
+
+ private:
+  ros::Publisher& pub_;
+  std::function<burrow::Vec3(double)> position_;
+  double last_{0.0};
+};
+
+/// Warnings a node logged on /rosout.
+struct RosoutWarnings {
+  std::vector<std::string> lines;
+  ros::Subscriber sub;
+  explicit RosoutWarnings(ros::NodeHandle& nh) {
+    sub = nh.subscribe<rosgraph_msgs::Log>("/rosout", 100,
+                                           [this](const rosgraph_msgs::Log::ConstPtr& m) {
+                                             if (m->level >= rosgraph_msgs::Log::WARN) {
+                                               lines.push_back(m->name + ": " + m->msg);
+                                             }
+                                           });
+  }
+  [[nodiscard]] bool has(const std::string& node, const std::string& words) const {
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) {
+      return l.find(node) != std::string::npos && l.find(words) != std::string::npos;
+    });
+  }
+};
 
 class Graph : public ::testing::Test {
  protected:
@@ -408,6 +469,265 @@ TEST_F(Graph, LocalMapperPublishesTheOccupiedVoxels) {
   EXPECT_TRUE(mapper.running());
 }
 
+TEST_F(Graph, MidLevelPlannerPlansAPathAndHandsTheGoalToThePlanner) {
+  // A 3 m wide tunnel along +x; the vehicle rolls at x = 0 (body origin 0.2 m above the floor, the
+  // LIDAR at the body origin); the mission goal 6 m ahead on the floor.
+  Child mid({node("mid_level_planner_node"), "__name:=mid_level_planner", "_rate_hz:=5.0",
+             "_max_cloud_age_s:=5.0", "_floor_z_m:=0.0", "_ceiling_z_m:=3.0"});
+  auto odom = nh.advertise<nav_msgs::Odometry>("odometry", 200);
+  auto cloud = nh.advertise<sensor_msgs::PointCloud2>("cloud", 2);
+  auto mission_goal = nh.advertise<geometry_msgs::PoseStamped>("mission_goal", 2, /*latch=*/true);
+  auto relayed = nh.advertise<burrow_msgs::PositionTarget>("planner_target", 2);
+  Latest<nav_msgs::Path> path(nh, "mid_level_planner/path");
+  Latest<geometry_msgs::PoseStamped> goal(nh, "goal");
+  Latest<std_msgs::String> mobility(nh, "mobility_mode");
+  Latest<std_msgs::String> mode(nh, "mid_level_planner/mode");
+  Latest<burrow_msgs::MissionStatus> status(nh, "mid_level_planner/status");
+  Latest<burrow_msgs::PositionTarget> target(nh, "position_target");
+  ASSERT_TRUE(connected(odom));
+  ASSERT_TRUE(connected(cloud));
+  ASSERT_TRUE(connected(mission_goal));
+  ASSERT_TRUE(connected(relayed));
+  ASSERT_TRUE(spinUntil([&] { return mode.msg.has_value(); }, 20s)) << "latched ~mode";
+  EXPECT_EQ(mode.msg->data, "idle");
+  std::this_thread::sleep_for(300ms);
+
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "odom";
+  g.header.stamp = ros::Time::now();
+  g.pose.position.x = 6.0;
+  g.pose.position.z = 0.3;
+  g.pose.orientation.w = 1.0;
+  mission_goal.publish(g);
+
+  burrow::SyntheticScene scene;
+  scene.tunnel_width_m = 3.0;
+  const burrow::Vec3 p(0.0, 0.0, 0.2);
+  OdometryStream stream(odom, [&](double) { return p; });
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        const ros::Time now = ros::Time::now();
+        stream.publish(now);
+        cloud.publish(scanFrom(now.toSec() - 0.02, scene, burrow::makeYawTransform(0.0, p)));
+        return spinUntil([&] { return path.msg && !path.msg->poses.empty() && goal.msg; }, 100ms);
+      },
+      60s))
+      << "no path and goal; mode " << (mode.msg ? mode.msg->data : std::string("none"))
+      << ", stuck: " << (status.msg ? status.msg->stuck_reason : std::string("no status"));
+
+  // The A* path: odometry frame, from the vehicle along the tunnel to the goal.
+  EXPECT_EQ(path.msg->header.frame_id, "odom");
+  ASSERT_GE(path.msg->poses.size(), 2U);
+  const auto& first = path.msg->poses.front().pose.position;
+  const auto& last = path.msg->poses.back().pose.position;
+  EXPECT_NEAR(first.x, p.x(), 0.3);
+  EXPECT_NEAR(first.y, p.y(), 0.3);
+  EXPECT_NEAR(last.x, 6.0, 0.5);
+  EXPECT_NEAR(last.y, 0.0, 0.5);
+  for (const auto& pose : path.msg->poses) {
+    EXPECT_LT(std::abs(pose.pose.position.y), 1.5) << "inside the tunnel";
+  }
+  // Rolling along the floor: Drive to a waypoint ahead on the path, handed to the local planner.
+  ASSERT_TRUE(spinUntil([&] { return mode.msg->data == "drive_to"; }, 5s)) << mode.msg->data;
+  ASSERT_TRUE(mobility.msg);
+  EXPECT_EQ(mobility.msg->data, "ground");
+  EXPECT_EQ(goal.msg->header.frame_id, "odom");
+  EXPECT_GT(goal.msg->pose.position.x, 0.5);
+  EXPECT_LT(goal.msg->pose.position.x, 6.5);
+  EXPECT_LT(std::abs(goal.msg->pose.position.y), 1.0);
+  ASSERT_TRUE(status.msg);
+  EXPECT_TRUE(status.msg->use_planner);
+  EXPECT_EQ(status.msg->service_mode, "drive_to");
+  EXPECT_FALSE(status.msg->stuck) << status.msg->stuck_reason;
+  // No direct setpoint while the local planner is in charge (Idle before the first path may
+  // have sent hold setpoints).
+  const int direct_before = target.count;
+  const int status_before = status.count;
+  spinUntil(
+      [&] {
+        const ros::Time now = ros::Time::now();
+        stream.publish(now);
+        cloud.publish(scanFrom(now.toSec() - 0.02, scene, burrow::makeYawTransform(0.0, p)));
+        return spinUntil([] { return false; }, 100ms);
+      },
+      1s);
+  EXPECT_GE(status.count, status_before + 3) << "cycles at ~rate_hz";
+  EXPECT_TRUE(status.msg->use_planner);
+  EXPECT_EQ(target.count, direct_before);
+
+  // The local planner's setpoint is relayed to the controller while it is in charge.
+  burrow_msgs::PositionTarget relay;
+  relay.header.stamp = ros::Time::now();
+  relay.header.frame_id = "odom";
+  relay.position.x = 1.25;
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        relayed.publish(relay);
+        return spinUntil([&] { return target.msg.has_value(); }, 200ms);
+      },
+      10s));
+  EXPECT_DOUBLE_EQ(target.msg->position.x, 1.25);
+  EXPECT_TRUE(mid.running());
+}
+
+TEST_F(Graph, TerrainNodePublishesTheTraversabilityGrid) {
+  Child terrain({node("terrain_node"), "__name:=terrain", "_publish_rate_hz:=4.0"});
+  auto odom = nh.advertise<nav_msgs::Odometry>("odometry", 200);
+  auto cloud = nh.advertise<sensor_msgs::PointCloud2>("cloud", 2);
+  Latest<nav_msgs::OccupancyGrid> grid(nh, "terrain/traversability");
+  Latest<sensor_msgs::PointCloud2> cells(nh, "terrain/cells");
+  ASSERT_TRUE(connected(odom));
+  ASSERT_TRUE(connected(cloud));
+  std::this_thread::sleep_for(300ms);
+
+  // Flat ground (a 30 m wide tunnel: its walls are outside the +-5 m window). The vehicle stands
+  // at the origin and bobs 0.4-0.6 m above the floor, so the rings sweep across the cells (one
+  // ring through a cell is no plane); it never sees the floor within ~1.4 m nor beyond ~7 m.
+  burrow::SyntheticScene scene;
+  scene.tunnel_width_m = 30.0;
+  scene.tunnel_height_m = 6.0;
+  OdometryStream stream(odom, [](double t) {
+    return burrow::Vec3(0.0, 0.0, 0.5 + 0.1 * std::sin(2.0 * M_PI * t / 1.5));
+  });
+  auto easyCells = [&] {
+    return grid.msg ? std::count(grid.msg->data.begin(), grid.msg->data.end(), 0) : 0;
+  };
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        const ros::Time now = ros::Time::now();
+        stream.publish(now);
+        const double t = now.toSec() - 0.02;
+        cloud.publish(scanFrom(t, scene, burrow::makeYawTransform(0.0, stream.at(t))));
+        return spinUntil([&] { return easyCells() > 200 && cells.msg; }, 100ms);
+      },
+      60s))
+      << "easy cells: " << easyCells();
+
+  const auto& info = grid.msg->info;
+  EXPECT_EQ(grid.msg->header.frame_id, "odom");
+  EXPECT_NEAR(info.resolution, 0.2, 1e-6);
+  ASSERT_EQ(grid.msg->data.size(), static_cast<std::size_t>(info.width) * info.height);
+  EXPECT_NEAR(info.origin.position.z, 0.0, 0.05) << "drawn at the floor";
+  int unknown = 0, untraversable = 0, other = 0;
+  for (std::uint32_t row = 0; row < info.height; ++row) {
+    for (std::uint32_t col = 0; col < info.width; ++col) {
+      const std::int8_t v = grid.msg->data[row * info.width + col];
+      const double x = info.origin.position.x + (col + 0.5) * info.resolution;
+      const double y = info.origin.position.y + (row + 0.5) * info.resolution;
+      const double r = std::hypot(x, y);
+      if (v == 0) {
+        EXPECT_GT(r, 1.2) << "easy cell at (" << x << ", " << y << ") in the blind zone";
+        EXPECT_LT(r, 7.2) << "easy cell at (" << x << ", " << y << ") beyond the rings";
+      }
+      unknown += v == -1;
+      untraversable += v == 100;
+      other += v != -1 && v != 0 && v != 50 && v != 100;
+      if (r < 0.8 || r > 7.4) {
+        EXPECT_EQ(v, -1) << "never observed: (" << x << ", " << y << ")";
+      }
+    }
+  }
+  EXPECT_GT(unknown, 100);
+  EXPECT_EQ(untraversable, 0) << "flat floor";
+  EXPECT_EQ(other, 0);
+
+  // The cells cloud: a point per cell with ground points, fields as documented; easy cells lie on
+  // the floor.
+  ASSERT_EQ(cells.msg->fields.size(), 8U);
+  const char* names[] = {"x", "y", "z", "elevation", "roughness", "slope", "class", "cost"};
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(cells.msg->fields[i].name, names[i]);
+    EXPECT_EQ(cells.msg->fields[i].offset, 4 * i);
+  }
+  ASSERT_GT(cells.msg->width, 0U);
+  int easy_points = 0;
+  for (std::uint32_t i = 0; i < cells.msg->width; ++i) {
+    float v[8];
+    std::memcpy(v, cells.msg->data.data() + i * cells.msg->point_step, sizeof v);
+    if (v[6] == 1.0F) {
+      ++easy_points;
+      EXPECT_NEAR(v[2], 0.0, 0.02);
+      EXPECT_NEAR(v[5], 0.0, 0.05) << "slope";
+      EXPECT_EQ(v[7], 0.0F) << "cost";
+    }
+  }
+  EXPECT_GT(easy_points, 100);
+  EXPECT_TRUE(terrain.running());
+}
+
+TEST_F(Graph, HybridNodesLogAndSkipMalformedInput) {
+  Child mid({node("mid_level_planner_node"), "__name:=mid_level_planner", "_rate_hz:=5.0",
+             "_max_cloud_age_s:=5.0"});
+  Child terrain({node("terrain_node"), "__name:=terrain", "_publish_rate_hz:=4.0"});
+  RosoutWarnings warnings(nh);
+  auto odom = nh.advertise<nav_msgs::Odometry>("odometry", 200);
+  auto cloud = nh.advertise<sensor_msgs::PointCloud2>("cloud", 10);
+  auto mission_goal = nh.advertise<geometry_msgs::PoseStamped>("mission_goal", 2);
+  Latest<burrow_msgs::MissionStatus> status(nh, "mid_level_planner/status");
+  Latest<nav_msgs::OccupancyGrid> grid(nh, "terrain/traversability");
+  ASSERT_TRUE(spinUntil([&] { return odom.getNumSubscribers() >= 2; }, 20s));
+  ASSERT_TRUE(spinUntil([&] { return cloud.getNumSubscribers() >= 2; }, 20s));
+  ASSERT_TRUE(connected(mission_goal));
+  ASSERT_TRUE(spinUntil([&] { return warnings.sub.getNumPublishers() >= 3; }, 20s));
+  std::this_thread::sleep_for(300ms);
+
+  const ros::Time now = ros::Time::now();
+  nav_msgs::Odometry bad;
+  burrow_ros::toMessage(burrow::State{.stamp = now.toSec()}, {}, bad);
+  bad.pose.pose.position.y = std::numeric_limits<double>::quiet_NaN();
+  burrow::SyntheticScene scene;
+  auto empty = tunnelCloud(now.toSec(), scene);
+  empty.width = 0;
+  empty.data.clear();
+  geometry_msgs::PoseStamped nan_goal;
+  nan_goal.header.frame_id = "odom";
+  nan_goal.pose.position.x = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        odom.publish(bad);
+        cloud.publish(empty);
+        mission_goal.publish(nan_goal);
+        return spinUntil(
+            [&] {
+              return warnings.has("mid_level_planner",
+                                  "odometry skipped: odometry pose is not finite") &&
+                     warnings.has("mid_level_planner", "cloud skipped: empty cloud") &&
+                     warnings.has("mid_level_planner",
+                                  "mission goal skipped: goal position is not finite") &&
+                     warnings.has("terrain", "odometry skipped: odometry pose is not finite") &&
+                     warnings.has("terrain", "cloud skipped: empty cloud");
+            },
+            1s);
+      },
+      30s))
+      << "warnings seen: " << warnings.lines.size();
+  EXPECT_TRUE(mid.running());
+  EXPECT_TRUE(terrain.running());
+  // Nothing was accepted: no goal, so no mission cycle; no scan, so no grid.
+  ros::Duration(0.5).sleep();
+  ros::spinOnce();
+  EXPECT_FALSE(status.msg.has_value());
+  EXPECT_FALSE(grid.msg.has_value());
+
+  // Good input afterwards is processed as usual.
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "odom";
+  g.pose.position.x = 4.0;
+  g.pose.orientation.w = 1.0;
+  mission_goal.publish(g);
+  OdometryStream stream(odom, [](double) { return burrow::Vec3(0.0, 0.0, 0.5); });
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        const ros::Time t = ros::Time::now();
+        stream.publish(t);
+        cloud.publish(tunnelCloud(t.toSec() - 0.02, scene));
+        return spinUntil([&] { return status.msg && grid.msg; }, 100ms);
+      },
+      30s));
+  EXPECT_TRUE(mid.running());
+  EXPECT_TRUE(terrain.running());
+}
+
 TEST_F(Graph, SimNodeDrivesThePlannerThroughACorridor) {
   // Simulated time for everything started from here on.
   ros::param::set("/use_sim_time", true);
@@ -425,6 +745,39 @@ TEST_F(Graph, SimNodeDrivesThePlannerThroughACorridor) {
   EXPECT_EQ(status.msg->data, "successful");
   EXPECT_GT(target.count, 10);
   ros::param::del("/use_sim_time");
+}
+
+TEST_F(Graph, SimNodeDrivesTheHybridStackThroughACorridor) {
+  // sim.launch hybrid:=true: the mid-level planner (one cycle per cloud) gives the local planner
+  // its goal and mode and relays its setpoint; the lockstep simulator waits for both.
+  ros::param::set("/use_sim_time", true);
+  Child planner({node("local_planner_node"), "__name:=local_planner", "cloud:=velodyne_points",
+                 "position_target:=planner_target"});
+  ros::param::set("/mid_level_planner/goal", std::vector<double>{11.0, 0.0, 0.3});
+  Child mid({node("mid_level_planner_node"), "__name:=mid_level_planner", "cloud:=velodyne_points",
+             "_rate_hz:=0"});
+  Latest<std_msgs::String> status(nh, "sim/status");
+  Latest<std_msgs::String> mode(nh, "mid_level_planner/mode");
+  Latest<burrow_msgs::PositionTarget> target(nh, "position_target");
+  std::vector<std::string> modes;
+  ros::Subscriber modes_sub = nh.subscribe<std_msgs::String>(
+      "mid_level_planner/mode", 10,
+      [&](const std_msgs::String::ConstPtr& m) { modes.push_back(m->data); });
+  ASSERT_TRUE(spinUntil(
+      [&] { return target.sub.getNumPublishers() > 0 && mode.sub.getNumPublishers() > 0; }, 30s));
+  std::this_thread::sleep_for(300ms);
+  Child sim({node("sim_node"), "__name:=sim",
+             std::string("_scenario:=") + BURROW_ROS_CONFIG_DIR + "/sim_corridor.yaml",
+             "_environment:=short_corridor"});
+  ASSERT_TRUE(spinUntil([&] { return status.msg && status.msg->data != "in progress"; }, 240s))
+      << "no terminal status; last: " << (status.msg ? status.msg->data : std::string("none"));
+  EXPECT_EQ(status.msg->data, "successful");
+  EXPECT_GT(target.count, 10) << "relayed setpoints";
+  EXPECT_NE(std::find(modes.begin(), modes.end(), "drive_to"), modes.end())
+      << "rolled along the open corridor";
+  EXPECT_TRUE(mid.running());
+  ros::param::del("/use_sim_time");
+  ros::param::del("/mid_level_planner/goal");
 }
 
 }  // namespace

@@ -8,11 +8,18 @@
 ///   /velodyne_points  sensor_msgs/PointCloud2      per cycle, frame sensor (VLP-16 layout)
 ///   /odometry         nav_msgs/Odometry            per measurement the planner received
 ///   /clearance/bottom, /clearance/top  sensor_msgs/Range   per cycle, frame body
-///   /goal             geometry_msgs/PoseStamped    at the start
-///   /mobility_mode    std_msgs/String              at the start
-///   /position_target  burrow_msgs/PositionTarget   per cycle that was not Waiting
-///   /planner_status   burrow_msgs/PlannerStatus    per cycle (the recorded decisions)
-///   /primitives       visualization_msgs/MarkerArray per cycle, planning frame
+///   /goal             geometry_msgs/PoseStamped    the local planner's goal: at the start and
+///                                                  at every cycle it changed (hybrid runs)
+///   /mobility_mode    std_msgs/String              the local planner's mode, likewise
+///   /position_target  burrow_msgs/PositionTarget   per cycle that was not Waiting: the
+///                                                  planner's target, or the hybrid mission's
+///                                                  direct setpoint
+///   /planner_status   burrow_msgs/PlannerStatus    per cycle the local planner ran (the
+///                                                  recorded decisions)
+///   /primitives       visualization_msgs/MarkerArray per cycle the planner ran, planning frame
+///   /mid_level_planner/status burrow_msgs/MissionStatus  hybrid runs: per cycle (use_planner
+///                                                  false: the planner did not run on the cloud)
+///   /mid_level_planner/mode   std_msgs/String      hybrid runs: the mobility service, on change
 ///   /ground_truth     nav_msgs/Odometry            every step, frame "world"
 ///   /tf               odom->base_link (odometry), world->base_link_truth (truth)
 ///   /tf_static        base_link->velodyne
@@ -43,6 +50,8 @@ struct BagTopics {
   std::string planner_status{"/planner_status"};
   std::string primitives{"/primitives"};
   std::string ground_truth{"/ground_truth"};
+  std::string mission_status{"/mid_level_planner/status"};
+  std::string service_mode{"/mid_level_planner/mode"};
 };
 
 /// Clearance [m] as a Range message in `frame_id` (unknown -> +inf, "no return").
@@ -54,7 +63,8 @@ void toRange(const std::optional<double>& clearance_m, double stamp, const std::
 class BagRecorder final : public burrow::scenario::RunObserver {
  public:
   /// Opens `path` for writing (LZ4 chunks).
-  /// @param goal the goal the run's planner was given; @param mode its mobility mode
+  /// @param goal the goal the run's planner starts with; @param mode its initial mobility mode
+  ///        (later changes, from the hybrid mission, are recorded as the cycles report them)
   /// @throws std::runtime_error if the bag cannot be opened
   BagRecorder(const std::string& path, const burrow::Goal& goal, burrow::MobilityMode mode,
               std::string planner_kind, FrameNames frames = {}, BagTopics topics = {});

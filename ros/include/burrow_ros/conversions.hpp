@@ -8,6 +8,7 @@
 /// Conventions of the messages follow REP 103/105: nav_msgs/Odometry has its pose in
 /// header.frame_id (the odometry frame) and its twist in child_frame_id (the body frame).
 
+#include <burrow_msgs/MissionStatus.h>
 #include <burrow_msgs/PlannerStatus.h>
 #include <burrow_msgs/PositionTarget.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -29,7 +30,18 @@
 #include "burrow/core/point_cloud.hpp"
 #include "burrow/core/position_target.hpp"
 #include "burrow/core/state.hpp"
+#include "burrow/mobility/mobility_services.hpp"
 #include "burrow/planning/planner.hpp"
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+
+#include <span>
+
+#include "burrow/mapping/astar.hpp"
+#include "burrow/terrain/terrain_map.hpp"
+#endif
 
 namespace burrow_ros {
 
@@ -128,6 +140,43 @@ void toMarkers(const burrow::PlanResult& plan, double stamp, const std::string& 
 /// T_a_b -> TransformStamped (parent a, child b).
 void toMessage(const burrow::Transform3& T_a_b, double stamp, const std::string& parent,
                const std::string& child, geometry_msgs::TransformStamped& msg);
+
+/// One mid-level planner cycle -> burrow_msgs/MissionStatus (header frame: the odometry frame).
+/// @param stamp time of the cycle [s]
+/// @param goal the local planner's goal (odometry or gravity-aligned body frame [m])
+/// @param stuck_reason set while the mission is stuck (empty otherwise)
+void toMessage(double stamp, bool use_planner, burrow::MobilityServiceMode service_mode,
+               burrow::MobilityMode mobility_mode, const burrow::Goal& goal,
+               const std::optional<std::string>& stuck_reason, const FrameNames& frames,
+               burrow_msgs::MissionStatus& msg);
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+/// OccupancyGrid value of a terrain class: Easy 0, Difficult 50, Untraversable 100, Unknown -1.
+std::int8_t toOccupancy(burrow::terrain::TerrainClass terrain_class);
+/// Inverse of toOccupancy for its four values. Rejected: any other value.
+Result<burrow::terrain::TerrainClass> terrainClassFromOccupancy(std::int8_t value);
+
+/// Terrain classes -> OccupancyGrid (toOccupancy per cell). The grid is the map's: same
+/// resolution, cells (width = cols along x, height = rows along y, row-major from the min corner,
+/// as GridSpec::index), origin at the min corner, identity orientation.
+/// @param frame_id the map's frame (the odometry frame; the map is gravity aligned)
+/// @param origin_z_m z of the grid's plane in that frame [m] (display only)
+void toMessage(const burrow::terrain::TerrainMap& map, double stamp, const std::string& frame_id,
+               double origin_z_m, nav_msgs::OccupancyGrid& msg);
+
+/// The cells of `map` that hold ground points -> PointCloud2 (height 1), float32 fields
+/// x, y (cell centre [m]), z (the fitted plane at the centre, else the mean elevation [m]),
+/// elevation (mean z [m]), roughness (variance about the plane [m^2]; NaN without a plane),
+/// slope [rad] (NaN without a plane), class (TerrainClass value: 0 unknown, 1 easy, 2 difficult,
+/// 3 untraversable), cost (0 easy, (0, 1] difficult, +inf untraversable, NaN unknown).
+void toMessage(const burrow::terrain::TerrainMap& map, double stamp, const std::string& frame_id,
+               sensor_msgs::PointCloud2& msg);
+
+/// A* path (node centres, the grid's frame) -> nav_msgs/Path; each pose faces the next node (the
+/// last one keeps the previous heading). An empty path gives an empty message.
+void toMessage(std::span<const burrow::PathNode> path, double stamp, const std::string& frame_id,
+               nav_msgs::Path& msg);
+#endif
 
 /// Rejects a stamp older than `now - max_age_s` or newer than `now + max_age_s` [s]
 /// (max_age_s <= 0 disables the check). Returns the age [s].

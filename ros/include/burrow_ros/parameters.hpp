@@ -16,6 +16,13 @@
 #include "burrow/mobility/mobility_services.hpp"
 #include "burrow_ros/conversions.hpp"
 
+#ifdef BURROW_ROS_HAS_TERRAIN
+#include "burrow/terrain/terrain_mapper.hpp"
+#endif
+#ifdef BURROW_ROS_HAS_SCENARIO
+#include "burrow/scenario/scenario.hpp"
+#endif
+
 namespace burrow_ros {
 
 /// An XmlRpc value (a parameter tree) as YAML text in flow style, for burrow::config.
@@ -30,5 +37,27 @@ FrameNames readFrames(const ros::NodeHandle& pnh);
 /// `~mobility/<field>` for every field of MobilityServicesParams (same names, SI units).
 /// @throws burrow::ConfigError from validate().
 burrow::MobilityServicesParams readMobilityParams(const ros::NodeHandle& pnh);
+
+/// `~sensor_pose`: `[x, y, z, roll, pitch, yaw]` of the sensor on the body [m, rad]
+/// (T_body_sensor); identity when absent. @throws burrow::ConfigError for another length or a
+/// non-finite value.
+burrow::Transform3 readSensorPose(const ros::NodeHandle& pnh);
+
+#ifdef BURROW_ROS_HAS_TERRAIN
+/// Terrain mapper parameters: the analysis from `~config_file` then `~config` (a mapping with
+/// `terrain:` in the schema of docs/terrain.md, read by burrow::config over the mapper's defaults;
+/// `landing:` is accepted and unused), then `~mapper/<field>` for min_dz_m, max_dz_m,
+/// window_half_size_m, max_scans, max_points, inflate_untraversable_m.
+/// @throws burrow::ConfigError naming the key and value.
+burrow::terrain::TerrainMapperParams readTerrainMapperParams(const ros::NodeHandle& pnh);
+#endif
+
+#ifdef BURROW_ROS_HAS_SCENARIO
+/// The mid-level stack: `~config_file` then `~config`, each a mapping with one key `hybrid:` in
+/// the schema of a scenario file's `hybrid` section (docs/scenarios.md), read by
+/// burrow::config::readHybridSetup over the defaults of HybridSetup.
+/// @throws burrow::ConfigError naming the key and value.
+burrow::scenario::HybridSetup readHybridSetup(const ros::NodeHandle& pnh);
+#endif
 
 }  // namespace burrow_ros

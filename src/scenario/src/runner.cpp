@@ -204,6 +204,9 @@ struct EnvironmentRun::Impl {
     s.yaw = yaw_estimate;
     s.yaw_rate = im.yaw_rate;
     planner->onState(s);
+    if (observer != nullptr) {
+      observer->onOdometry(s.stamp, s);
+    }
     last_fed = truth.stamp;
   }
 
@@ -287,16 +290,29 @@ struct EnvironmentRun::Impl {
       }
     }
     if (observer != nullptr) {
-      const CycleView view{.t = truth.stamp,
-                           .truth = truth,
-                           .odometry = last_odom,
-                           .localisation_lost = odometry.localisationLost(truth.stamp),
-                           .cloud = cloud,
-                           .T_body_sensor = T_body_sensor,
-                           .clearance = c,
-                           .plan = plan,
-                           .target_world = target,
-                           .mode = vehicle.mode()};
+      const bool direct = cmd && !cmd->use_planner;
+      PositionTarget command = direct ? cmd->direct : plan.target;
+      command.mobility_mode = target.mobility_mode;
+      const CycleView view{
+          .t = truth.stamp,
+          .truth = truth,
+          .odometry = last_odom,
+          .localisation_lost = odometry.localisationLost(truth.stamp),
+          .cloud = cloud,
+          .T_body_sensor = T_body_sensor,
+          .clearance = c,
+          .plan = plan,
+          .target_world = target,
+          .mode = vehicle.mode(),
+          .planner_goal = planner->goal(),
+          .planner_mode = planner->mobilityMode(),
+          .planner_ran = !direct,
+          .command = command,
+          .service_mode =
+              mission ? std::optional<MobilityServiceMode>(mission->serviceMode()) : std::nullopt,
+          .mission_stuck_reason = mission && mission->stuckSince()
+                                      ? std::string_view(mission->stuckReason())
+                                      : std::string_view()};
       observer->onCycle(view);
     }
   }

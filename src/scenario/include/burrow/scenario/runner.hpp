@@ -26,6 +26,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "burrow/scenario/scenario.hpp"
@@ -93,6 +94,23 @@ struct CycleView {
   const PlanResult& plan;             ///< the planner's decision (target in the odometry frame)
   const PositionTarget& target_world;  ///< the target as the vehicle model reads it (world frame)
   MobilityMode mode{MobilityMode::Ground};  ///< mode the vehicle is in
+  /// @name What the local planner was given this cycle (every run mode)
+  ///@{
+  const Goal& planner_goal;  ///< goal of the cycle (odometry or gravity-aligned body frame [m])
+  MobilityMode planner_mode{MobilityMode::Ground};  ///< mobility mode the planner planned in
+  /// False when the local planner did not run on this cloud: a hybrid run whose mission commands
+  /// the controller directly (Idle, Hover, Take off, Land, a climb in place); `plan` is then the
+  /// previous cycle's result and `command` the mission's setpoint.
+  bool planner_ran{true};
+  ///@}
+  /// What went to the controller, odometry frame (x-y frame as its xy_frame says): plan.target,
+  /// or the hybrid mission's direct setpoint; mobility_mode is the commanded mode.
+  const PositionTarget& command;
+  /// @name Hybrid runs only (empty / unset otherwise)
+  ///@{
+  std::optional<MobilityServiceMode> service_mode;  ///< mobility service after the cycle
+  std::string_view mission_stuck_reason{};          ///< set while the mission cannot go on
+  ///@}
 };
 
 /// Hooks into a run (recording, live visualisation). Called on the thread that runs it; must not
@@ -102,7 +120,9 @@ class RunObserver {
   virtual ~RunObserver() = default;
   /// After each planning cycle (at the LIDAR rate).
   virtual void onCycle(const CycleView& /*view*/) {}
-  /// After each odometry measurement the planner received (odometry frame).
+  /// After each state the local planner received (odometry frame): every odometry measurement
+  /// and, while the odometry drops out in gravity-aligned body planning, the IMU-bridged states
+  /// (held position, integrated gyro yaw; the runner passes them to the planner alone).
   virtual void onOdometry(double /*t*/, const State& /*measured*/) {}
   /// After each simulation step, with the true state (world frame).
   virtual void onStep(double /*t*/, const State& /*truth*/, MobilityMode /*mode*/) {}
