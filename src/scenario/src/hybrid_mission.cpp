@@ -13,7 +13,10 @@ namespace {
 
 constexpr double kPrimitiveElevation = 15.0 * std::numbers::pi / 180.0;  // §7.3 [rad]
 constexpr double kInPlaceRadius = 0.3;  // a fly to within this horizontally is vertical [m]
-constexpr double kAirClearance = 0.3;   // climbs in place go this far above the path [m]
+// Returns kept for the landing check: the last seconds, within this horizontal radius [s, m].
+constexpr double kNearMemoryS = 2.0;
+constexpr float kNearMemoryRadiusM = 3.0F;
+constexpr double kAirClearance = 0.3;  // climbs in place go this far above the path [m]
 constexpr double kMaxRollSlope = 15.0 * std::numbers::pi / 180.0;  // landing check [rad]
 
 bool isTransition(MobilityServiceMode m) {
@@ -281,9 +284,55 @@ void HybridMission::onOdometry(const State& measured) {
   }
 }
 
+void HybridMission::rememberNearReturns(const PointCloud& scan_sensor,
+                                        const Transform3& T_odom_sensor, double t, bool rolling) {
+  while (!near_returns_.empty() && near_returns_.front().first < t - kNearMemoryS) {
+    near_returns_.pop_front();
+  }
+  if (rolling) {
+    near_returns_.clear();  // only a landing looks at them
+    return;
+  }
+  const Eigen::Matrix3f R = T_odom_sensor.linear().cast<float>();
+  const Vec3f p0 = T_odom_sensor.translation().cast<float>();
+  const Vec3f body = body_odom_ ? body_odom_->cast<float>() : p0;
+  const auto self2 = static_cast<float>(setup_.self_filter_radius_m * setup_.self_filter_radius_m);
+  constexpr float kRadius2 = kNearMemoryRadiusM * kNearMemoryRadiusM;
+  std::vector<Vec3f> kept;
+  for (const Point& raw : scan_sensor.points) {
+    const Vec3f p = raw.xyz();
+    if (!p.allFinite()) {
+      continue;
+    }
+    const Vec3f q = R * p + p0;
+    const float d2 = (q - body).head<2>().squaredNorm();
+    if (q.z() > body.z() || d2 > kRadius2 || (d2 < self2 && std::abs(q.z() - body.z()) < 0.5F)) {
+      continue;
+    }
+    kept.push_back(q);
+  }
+  near_returns_.emplace_back(t, std::move(kept));
+}
+
+std::optional<double> HybridMission::highestNearReturn(const Vec2& xy, double radius,
+                                                       double below_z) const {
+  const auto r2 = static_cast<float>(radius * radius);
+  const Eigen::Vector2f c = xy.cast<float>();
+  std::optional<double> top;
+  for (const auto& [stamp, points] : near_returns_) {
+    for (const Vec3f& q : points) {
+      if (q.z() < below_z && (q.head<2>() - c).squaredNorm() < r2 && (!top || q.z() > *top)) {
+        top = q.z();
+      }
+    }
+  }
+  return top;
+}
+
 void HybridMission::onScan(const PointCloud& scan_sensor, const Transform3& T_odom_sensor, double t,
                            std::optional<double> contact_z_odom) {
   rolling_contact_z_ = contact_z_odom;
+  rememberNearReturns(scan_sensor, T_odom_sensor, t, contact_z_odom.has_value());
   if (t + 1e-9 < next_insert_t_) {
     return;
   }
@@ -499,6 +548,11 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
       ground_run =
           columnClear(grid_, odom.position.head<2>(), ground_z + setup_.max_roll_step_m + res,
                       odom.position.z(), setup_.astar.clearance_m + res);
+      // ... and of the last seconds' returns around it, every one of them: the map holds every
+      // 4th return, and a block's top seen at a grazing angle may never make a voxel occupied.
+      const auto top = highestNearReturn(odom.position.head<2>(), setup_.astar.clearance_m + res,
+                                         odom.position.z());
+      ground_run = ground_run && (!top || *top <= ground_z + setup_.max_roll_step_m);
     }
     if (ground_run) {
       next_mode = MobilityMode::Ground;
@@ -557,6 +611,14 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
       // bounds a climb the map cannot.
       if (dir > 0 && clearance.top_m) {
         z_target = std::min(z_target, odom.position.z() + *clearance.top_m - margin);
+      }
+      // A descent stops above the highest return of the last seconds around the body (a block
+      // beside the vehicle, below the rings and outside the height sensor's cone).
+      if (dir < 0) {
+        if (const auto top =
+                highestNearReturn(odom.position.head<2>(), margin, odom.position.z())) {
+          z_target = std::max(z_target, *top + margin);
+        }
       }
       // A climb or descent shorter than the fly-to tolerance would complete at once and be
       // planned again from the same spot (under a ceiling, before a shaft): fly on towards the

@@ -344,6 +344,24 @@ TEST(Runner, HybridLandsOnlyWhereTheDescentColumnIsClear) {
   EXPECT_GE(r.landings, 1U);
 }
 
+TEST(Runner, HybridDescendsNoLowerThanTheReturnsBesideTheBody) {
+  // The suite's rock_field/hybrid run with seed 5: the mission descended in place beside a rock
+  // whose top the -15 deg ring saw 2-3 m ahead but the map (every 4th return) never held as
+  // occupied. The last seconds' returns around the body bound the descent and the landing.
+  ScenarioEnvironment e = suiteStyle("rock_field", sim::RockFieldParams{});
+  e.source.kind = EnvironmentSource::Kind::Builtin;
+  e.source.builtin = "rock_field";
+  e.source.generator.reset();
+  e.timeout_s = 60.0;
+  Suite s = suiteOf({e}, 5);
+  s.environments[0].modes = {RunMode::Hybrid};
+  const auto runs = prepareRuns(s);
+  ASSERT_EQ(runs.size(), 1U);
+  const RunResult r = runOne(runs.at(0), s.sim);
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
+  EXPECT_GE(r.take_offs, 1U);
+}
+
 TEST(Status, NamesRoundTrip) {
   for (int i = 0; i <= static_cast<int>(Status::Timeout); ++i) {
     const auto s = static_cast<Status>(i);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "burrow/core/goal.hpp"
@@ -94,6 +95,13 @@ class HybridMission {
               std::span<const Vec3f> bottom_cloud);
   void send(const ServiceRequest& request);
   void setStuck(double t, std::string reason);
+  /// Keeps every return of the scan below the body within 3 m of it for 2 s (flying only): the
+  /// -15 deg ring sees the ground beside a landing spot from about 2-3 m away.
+  void rememberNearReturns(const PointCloud& scan_sensor, const Transform3& T_odom_sensor, double t,
+                           bool rolling);
+  /// Highest remembered return within `radius` of `xy` below `below_z` (odometry frame [m]).
+  [[nodiscard]] std::optional<double> highestNearReturn(const Vec2& xy, double radius,
+                                                        double below_z) const;
 
   HybridSetup setup_;
   Vec3 goal_odom_;
@@ -119,6 +127,7 @@ class HybridMission {
   std::optional<double> no_path_since_;
   std::string stuck_reason_;
   MissionStats stats_;
+  std::deque<std::pair<double, std::vector<Vec3f>>> near_returns_;  ///< (stamp, odometry frame)
   std::vector<PathNode> last_path_;  ///< of the last replan (lastPath())
   std::vector<Vec3f> scratch_;
   std::vector<Vec3f> bottom_odom_;
