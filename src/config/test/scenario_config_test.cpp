@@ -146,7 +146,8 @@ environments:
       unseen_ground_lookahead_m: 1.5
       unseen_ground_gap_m: 0.4
 )");
-  const auto& h = loadSuiteFile(p).environments.at(0).hybrid;
+  const scenario::Suite suite = loadSuiteFile(p);  // owns what `h` refers to
+  const auto& h = suite.environments.at(0).hybrid;
   EXPECT_DOUBLE_EQ(h.self_filter_radius_m, 0.5);
   EXPECT_DOUBLE_EQ(h.max_roll_step_m, 0.05);
   EXPECT_DOUBLE_EQ(h.unseen_ground_lookahead_m, 1.5);
