@@ -11,6 +11,13 @@
 namespace burrow::scenario {
 namespace {
 
+/// A return from the vehicle itself (wheels, frame): within `radius` horizontally and 0.5 m
+/// vertically of the body origin `body` (odometry frame [m]).
+bool isSelfReturn(const Vec3f& q, const Vec3f& body, double radius) {
+  const auto r2 = static_cast<float>(radius * radius);
+  return (q - body).head<2>().squaredNorm() < r2 && std::abs(q.z() - body.z()) < 0.5F;
+}
+
 constexpr double kPrimitiveElevation = 15.0 * std::numbers::pi / 180.0;  // §7.3 [rad]
 constexpr double kInPlaceRadius = 0.3;  // a fly to within this horizontally is vertical [m]
 // Returns kept for the landing check: the last seconds, within this horizontal radius [s, m].
@@ -296,7 +303,6 @@ void HybridMission::rememberNearReturns(const PointCloud& scan_sensor,
   const Eigen::Matrix3f R = T_odom_sensor.linear().cast<float>();
   const Vec3f p0 = T_odom_sensor.translation().cast<float>();
   const Vec3f body = body_odom_ ? body_odom_->cast<float>() : p0;
-  const auto self2 = static_cast<float>(setup_.self_filter_radius_m * setup_.self_filter_radius_m);
   constexpr float kRadius2 = kNearMemoryRadiusM * kNearMemoryRadiusM;
   std::vector<Vec3f> kept;
   for (const Point& raw : scan_sensor.points) {
@@ -305,8 +311,8 @@ void HybridMission::rememberNearReturns(const PointCloud& scan_sensor,
       continue;
     }
     const Vec3f q = R * p + p0;
-    const float d2 = (q - body).head<2>().squaredNorm();
-    if (q.z() > body.z() || d2 > kRadius2 || (d2 < self2 && std::abs(q.z() - body.z()) < 0.5F)) {
+    if (q.z() > body.z() || (q - body).head<2>().squaredNorm() > kRadius2 ||
+        isSelfReturn(q, body, setup_.self_filter_radius_m)) {
       continue;
     }
     kept.push_back(q);
@@ -343,7 +349,6 @@ void HybridMission::onScan(const PointCloud& scan_sensor, const Transform3& T_od
   const Eigen::Matrix3f R = T_odom_sensor.linear().cast<float>();
   const Vec3f p0 = T_odom_sensor.translation().cast<float>();
   const Vec3f body = body_odom_ ? body_odom_->cast<float>() : p0;
-  const auto self2 = static_cast<float>(setup_.self_filter_radius_m * setup_.self_filter_radius_m);
   for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(setup_.map_insert_decimation)) {
     const Vec3f p = scan_sensor.points[i].xyz();
     if (!p.allFinite()) {
@@ -351,7 +356,7 @@ void HybridMission::onScan(const PointCloud& scan_sensor, const Transform3& T_od
     }
     const Vec3f q = R * p + p0;
     // Returns from the vehicle itself (wheels, frame) are neither map nor terrain.
-    if ((q - body).head<2>().squaredNorm() < self2 && std::abs(q.z() - body.z()) < 0.5F) {
+    if (isSelfReturn(q, body, setup_.self_filter_radius_m)) {
       continue;
     }
     scratch_.push_back(q);

@@ -251,6 +251,21 @@ ScenarioEnvironment suiteStyle(const std::string& name, GeneratorParams generato
   return e;
 }
 
+/// The default suite's `<builtin>/hybrid` run with `seed` (same name, options and 60 s timeout as
+/// scenarios/default.yaml), run to completion.
+RunResult suiteHybridRun(const std::string& builtin, std::uint64_t seed) {
+  ScenarioEnvironment e = suiteStyle(builtin, sim::CorridorParams{});  // options; source below
+  e.source.kind = EnvironmentSource::Kind::Builtin;
+  e.source.builtin = builtin;
+  e.source.generator.reset();
+  e.timeout_s = 60.0;
+  Suite s = suiteOf({e}, seed);
+  s.environments[0].modes = {RunMode::Hybrid};
+  const auto runs = prepareRuns(s);
+  EXPECT_EQ(runs.size(), 1U);
+  return runOne(runs.at(0), s.sim);
+}
+
 /// Starts rolling on the raised floor of a step, 4 m before it steps down 0.4 m: the lower floor
 /// right beyond the edge is hidden under it. Rolling off the edge is a collision (more than the
 /// climbable step); the mission must see the drop and fly down it.
@@ -311,16 +326,7 @@ TEST(Runner, HybridClimbsInPlaceNoHigherThanTheTopClearanceAllowsAndFliesUpTheSh
   // straight above; without the top-clearance bound it climbed into it. Once the bound stops
   // the climb, it flies on at that height until the column above is free, then climbs the shaft
   // (without that, it planned the same in-place climb from the same spot until the timeout).
-  ScenarioEnvironment e = suiteStyle("vertical_shaft", sim::VerticalShaftParams{});
-  e.source.kind = EnvironmentSource::Kind::Builtin;
-  e.source.builtin = "vertical_shaft";
-  e.source.generator.reset();
-  e.timeout_s = 60.0;
-  Suite s = suiteOf({e}, 1);
-  s.environments[0].modes = {RunMode::Hybrid};
-  const auto runs = prepareRuns(s);
-  ASSERT_EQ(runs.size(), 1U);
-  const RunResult r = runOne(runs.at(0), s.sim);
+  const RunResult r = suiteHybridRun("vertical_shaft", 1);
   EXPECT_NE(r.status, Status::Collided) << r.reason;
   EXPECT_EQ(r.status, Status::Successful) << r.reason;
   EXPECT_GE(r.take_offs, 1U);
@@ -330,16 +336,7 @@ TEST(Runner, HybridLandsOnlyWhereTheDescentColumnIsClear) {
   // The suite's rubble_field/hybrid run with seed 5: the mission decided to land beside the last
   // block, outside the height sensor's cone, and descended onto its edge. Land descends in place,
   // so the map's column around the body must be clear down to the ground first.
-  ScenarioEnvironment e = suiteStyle("rubble_field", sim::rubbleFieldParams());
-  e.source.kind = EnvironmentSource::Kind::Builtin;
-  e.source.builtin = "rubble_field";
-  e.source.generator.reset();
-  e.timeout_s = 60.0;
-  Suite s = suiteOf({e}, 5);
-  s.environments[0].modes = {RunMode::Hybrid};
-  const auto runs = prepareRuns(s);
-  ASSERT_EQ(runs.size(), 1U);
-  const RunResult r = runOne(runs.at(0), s.sim);
+  const RunResult r = suiteHybridRun("rubble_field", 5);
   EXPECT_EQ(r.status, Status::Successful) << r.reason;
   EXPECT_GE(r.landings, 1U);
 }
@@ -348,16 +345,7 @@ TEST(Runner, HybridDescendsNoLowerThanTheReturnsBesideTheBody) {
   // The suite's rock_field/hybrid run with seed 5: the mission descended in place beside a rock
   // whose top the -15 deg ring saw 2-3 m ahead but the map (every 4th return) never held as
   // occupied. The last seconds' returns around the body bound the descent and the landing.
-  ScenarioEnvironment e = suiteStyle("rock_field", sim::RockFieldParams{});
-  e.source.kind = EnvironmentSource::Kind::Builtin;
-  e.source.builtin = "rock_field";
-  e.source.generator.reset();
-  e.timeout_s = 60.0;
-  Suite s = suiteOf({e}, 5);
-  s.environments[0].modes = {RunMode::Hybrid};
-  const auto runs = prepareRuns(s);
-  ASSERT_EQ(runs.size(), 1U);
-  const RunResult r = runOne(runs.at(0), s.sim);
+  const RunResult r = suiteHybridRun("rock_field", 5);
   EXPECT_EQ(r.status, Status::Successful) << r.reason;
   EXPECT_GE(r.take_offs, 1U);
 }
