@@ -27,6 +27,11 @@ defaults:
       # instantaneous cloud. Keep the previous cycle's points that fall into that blind zone
       # (docs/architecture.md); without it the maze runs grazed door frames.
       blind_zone_memory_m: 0.6
+      # Wall following turns with the vehicle: after the recovery yaw at a pocket, a dead end or
+      # a junction, "forward" is the way it came. Remember the way travelled (dead reckoned
+      # from velocity and yaw, no position needed) and take the way not yet travelled whenever
+      # one is out of collision (docs/architecture.md, "Visited trail").
+      visited_trail: {enabled: true, radius_m: 1.0}
     planner:
       kind: motion_primitives # MotionPrimitivePlannerParams::defaults(), except:
       motion_primitives:
@@ -34,6 +39,9 @@ defaults:
         # under the thesis's rule (cone = 180 deg) a free primitive pointing sideways or back
         # always beats a near-collision one through a doorway (docs/architecture.md).
         cost: {preferred_goal_angle_deg: 50}
+        # Flying, when only the way back is open and the clearance sensor sees more than 2 m
+        # of open space above (or below), climb (descend) on the spot: the foot of a shaft.
+        vertical_escape: {min_clearance_m: 2.0}
 include: [robustness.yaml, hybrid.yaml]  # appended after the environments below
 environments:
   - {name: corridor_0.8}
@@ -46,7 +54,9 @@ environments:
   - {name: corner_120}
   - {name: curve_r2}
   - {name: curve_r4}
-  - {name: sinusoid_maze}
+  # The maze's centre line is ~62 m long (48 m along x): a minute is its travel time at the
+  # nominal 1 m/s with no recovery at all. Two minutes (docs/evaluation.md has both).
+  - {name: sinusoid_maze, timeout_s: 120}
   - {name: vertical_sinusoid}   # requires flight: aerial only
   - {name: t_junction}
   - {name: y_junction}

@@ -18,12 +18,14 @@ environments:
   # Localisation lost twice for 5 s: wall following needs no position in this planning frame.
   - name: odometry_dropouts
     builtin: sinusoid_maze
+    timeout_s: 120              # as the maze in default.yaml
     modes: [ground, aerial]
     odometry:
       dropouts: [{start_s: 5, end_s: 10}, {start_s: 20, end_s: 25}]
     planner: {local_planner: {planning_frame: gravity_aligned_body}}
   - name: sensor_noise
     builtin: sinusoid_maze
+    timeout_s: 120              # as the maze in default.yaml
     modes: [ground, aerial]
     lidar: {range_noise_std_m: 0.03}
     odometry: {position_noise_std_m: 0.02, yaw_noise_std_deg: 0.5, velocity_noise_std_mps: 0.05,

@@ -115,7 +115,12 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
   n.rejectUnknownKeys({"kind", "motion_primitives", "wall_follower", "potential_field"});
   n.read("kind", c.kind);
   if (auto mp = n.optionalChild("motion_primitives")) {
-    mp->rejectUnknownKeys({"ground", "aerial", "cost", "target"});
+    mp->rejectUnknownKeys({"ground", "aerial", "cost", "target", "vertical_escape"});
+    if (auto v = mp->optionalChild("vertical_escape")) {
+      v->rejectUnknownKeys({"min_clearance_m", "speed_mps"});
+      v->read("min_clearance_m", c.motion_primitives.vertical_escape.min_clearance_m);
+      v->read("speed_mps", c.motion_primitives.vertical_escape.speed_mps);
+    }
     if (auto g = mp->optionalChild("ground")) {
       readPrimitiveParams(*g, c.motion_primitives.ground);
     }
@@ -194,8 +199,15 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
 
 void readLocalPlannerParams(const YamlNode& n, LocalPlannerParams& p) {
   n.rejectUnknownKeys({"planning_frame", "truncate_ground_in_ground_mode", "truncate_ground_in_aerial_mode",
-                       "kd_leaf_size", "blind_zone_memory_m", "cloud", "history"});
+                       "kd_leaf_size", "blind_zone_memory_m", "visited_trail", "cloud", "history"});
   n.read("blind_zone_memory_m", p.blind_zone_memory_m);
+  if (auto t = n.optionalChild("visited_trail")) {
+    t->rejectUnknownKeys({"enabled", "spacing_m", "length_m", "radius_m"});
+    t->read("enabled", p.visited_trail.enabled);
+    t->read("spacing_m", p.visited_trail.spacing_m);
+    t->read("length_m", p.visited_trail.length_m);
+    t->read("radius_m", p.visited_trail.radius_m);
+  }
   n.readEnum("planning_frame", p.planning_frame, parseFrame, "odometry, gravity_aligned_body");
   n.read("truncate_ground_in_ground_mode", p.truncate_ground_in_ground_mode);
   n.read("truncate_ground_in_aerial_mode", p.truncate_ground_in_aerial_mode);

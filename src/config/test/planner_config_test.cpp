@@ -20,6 +20,7 @@ local_planner:
     voxel: {enabled: true, leaf_size_m: 0.12, min_points: 3}
     dust: {enabled: true, variance_threshold_m2: 0.05}
   history: {max_gap_s: 0.3}
+  visited_trail: {enabled: true, spacing_m: 0.3, length_m: 25, radius_m: 0.8}
 planner:
   kind: motion_primitives
   motion_primitives:
@@ -32,6 +33,7 @@ planner:
       limits: {max_speed_mps: 0.8, non_holonomic: true}
     aerial:
       elevations_deg: [0, 15, -15]
+    vertical_escape: {min_clearance_m: 2.5, speed_mps: 0.4}
   wall_follower: {side: left, desired_distance_m: 0.3}
 )";
 
@@ -53,6 +55,12 @@ TEST(PlannerConfig, ReadsEveryLevel) {
   EXPECT_NEAR(c.planner.motion_primitives.ground.fov_rad, 86.0 * std::numbers::pi / 180.0, 1e-12);
   EXPECT_EQ(c.planner.motion_primitives.aerial.elevations_rad.size(), 3U);
   EXPECT_EQ(c.planner.wall_follower.side, WallFollowerParams::Side::Left);
+  EXPECT_TRUE(c.local_planner.visited_trail.enabled);
+  EXPECT_DOUBLE_EQ(c.local_planner.visited_trail.spacing_m, 0.3);
+  EXPECT_DOUBLE_EQ(c.local_planner.visited_trail.length_m, 25.0);
+  EXPECT_DOUBLE_EQ(c.local_planner.visited_trail.radius_m, 0.8);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.vertical_escape.min_clearance_m, 2.5);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.vertical_escape.speed_mps, 0.4);
   EXPECT_NE(makePlanner(c.planner), nullptr);
 }
 
@@ -90,6 +98,14 @@ TEST(PlannerConfig, BadValuesNameFileLineKeyAndValue) {
 
   m = errorOf("local_planner:\n  planning_frame: sensor\n");
   EXPECT_NE(m.find("planning_frame"), std::string::npos) << m;
+
+  m = errorOf("local_planner:\n  visited_trail: {radius_m: -1}\n");
+  EXPECT_NE(m.find("visited_trail.radius_m"), std::string::npos) << m;
+  EXPECT_NE(m.find("-1"), std::string::npos) << m;
+  m = errorOf("local_planner:\n  visited_trail: {enabled: sometimes}\n");
+  EXPECT_NE(m.find("enabled"), std::string::npos) << m;
+  m = errorOf("planner:\n  motion_primitives:\n    vertical_escape: {speed_mps: 0}\n");
+  EXPECT_NE(m.find("vertical_escape.speed_mps"), std::string::npos) << m;
 
   m = errorOf("planner:\n  motion_primitives:\n    ground: {azimuth_count: 0}\n");
   EXPECT_NE(m.find("azimuth_count"), std::string::npos) << m;

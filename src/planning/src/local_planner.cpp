@@ -7,7 +7,20 @@
 
 namespace burrow {
 
+void VisitedTrailParams::validate() const {
+  const auto check = [](double v, double hi, const char* key) {
+    if (!(v > 0.0 && v <= hi)) {
+      throw ConfigError(std::string("local_planner.visited_trail.") + key + " must be in (0, " +
+                        std::to_string(hi) + "] (got " + std::to_string(v) + ")");
+    }
+  };
+  check(spacing_m, 10.0, "spacing_m");
+  check(length_m, 10000.0, "length_m");
+  check(radius_m, 100.0, "radius_m");
+}
+
 void LocalPlannerParams::validate() const {
+  visited_trail.validate();
   cloud.validate();
   try {
     history.validate();
@@ -102,6 +115,45 @@ void LocalPlanner::rememberBlindZone(const State& at_stamp) {
   memory_.swap(memory_next_);
 }
 
+void LocalPlanner::updateVisitedTrail(const State& s) {
+  trail_planning_.clear();
+  const VisitedTrailParams& p = params_.visited_trail;
+  if (!p.enabled) {
+    return;
+  }
+  if (reckoned_state_) {
+    const double dt = s.stamp - reckoned_state_->stamp;
+    // A gap (no states for a second) leaves the trail where it was rather than guessing.
+    if (dt > 0.0 && dt < 1.0) {
+      reckoned_ += 0.5 * (reckoned_state_->velocity + s.velocity) * dt;
+    }
+  }
+  reckoned_state_ = s;
+  const double step = trail_.empty() ? 0.0 : (reckoned_ - trail_.back()).norm();
+  if (trail_.empty() || step >= p.spacing_m) {
+    trail_.push_back(reckoned_);
+    trail_length_ += step;
+    while (trail_.size() > 2) {
+      const double first = (trail_[1] - trail_[0]).norm();
+      if (trail_length_ - first < p.length_m) {
+        break;
+      }
+      trail_length_ -= first;
+      trail_.pop_front();
+    }
+  }
+  if (goal_.frame != Frame::GravityAlignedBody) {
+    return;
+  }
+  const bool odometry = params_.planning_frame == Frame::Odometry;
+  const Mat3 R_body_odom = makeYawTransform(s.yaw, Vec3::Zero()).linear().transpose();
+  trail_planning_.reserve(trail_.size());
+  for (const Vec3& q : trail_) {
+    const Vec3 rel = q - reckoned_;
+    trail_planning_.push_back((odometry ? Vec3(s.position + rel) : Vec3(R_body_odom * rel)).cast<float>());
+  }
+}
+
 const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
   auto at_stamp = history_.lookup(raw.stamp);
   if (!at_stamp) {
@@ -117,6 +169,7 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
     return result_;
   }
   rememberBlindZone(*at_stamp);
+  updateVisitedTrail(*at_stamp);
   tree_.build(processed_.points);
 
   auto now = history_.latest();
@@ -132,6 +185,9 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
     // The cloud is in the gravity-aligned body frame at its own stamp; the primitives start at
     // the origin of that frame, so use the state at the cloud's stamp for velocity and heading.
     input.state = *at_stamp;
+  }
+  if (!trail_planning_.empty()) {
+    input.visited = VisitedTrail{&trail_planning_, params_.visited_trail.radius_m};
   }
   planner_->plan(input, result_);
   return result_;

@@ -1,6 +1,7 @@
 #include "burrow/planning/motion_primitive_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -45,6 +46,13 @@ void CostParams::validate() const {
           "cost.preferred_goal_angle", preferred_goal_angle_rad, "must be > 0");
 }
 
+void VerticalEscapeParams::validate() const {
+  require(std::isfinite(min_clearance_m), "vertical_escape.min_clearance_m", min_clearance_m,
+          "must be finite");
+  require(std::isfinite(speed_mps) && speed_mps > 0.0 && speed_mps <= 10.0,
+          "vertical_escape.speed_mps", speed_mps, "must be in (0, 10]");
+}
+
 void TargetParams::validate() const {
   require(std::isfinite(lookahead_s) && lookahead_s > 0.0, "target.lookahead_s", lookahead_s,
           "must be > 0");
@@ -87,6 +95,7 @@ void MotionPrimitivePlannerParams::validate() const {
   aerial.validate("primitives.aerial");
   cost.validate();
   target.validate();
+  vertical_escape.validate();
 }
 
 MotionPrimitivePlanner::MotionPrimitivePlanner(MotionPrimitivePlannerParams params)
@@ -178,8 +187,8 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const std::uint32_t n_samples = out.primitives.samples_per_primitive;
   out.evaluations.resize(prims.size());
   const float cap = static_cast<float>(cp.near_collision_buffer_m) * 1.0001F;
-  const float col = static_cast<float>(cp.collision_buffer_m);
   const PointKdTree* tree = input.obstacles;
+  const float col = static_cast<float>(cp.collision_buffer_m);
 
   const bool body = input.frame != Frame::Odometry;
   constexpr double kLineSpacing = 0.1;
@@ -187,10 +196,14 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const auto line_samples =
       static_cast<std::uint32_t>(std::ceil(params_.target.check_command_m / kLineSpacing - 1e-9));
 
-  std::optional<std::uint32_t> best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  std::optional<std::uint32_t> best_outside;  // best with a_g beyond the preferred cone
-  double best_outside_cost = std::numeric_limits<double>::infinity();
+  // Selection tiers: leading away from the visited trail first, then inside the preferred cone
+  // before beyond it; within a tier the lowest cost.
+  constexpr int kTiers = 4;
+  std::array<std::optional<std::uint32_t>, kTiers> best{};
+  std::array<double, kTiers> best_cost{};
+  best_cost.fill(std::numeric_limits<double>::infinity());
+  const std::vector<Vec3f>* visited = input.visited.points;
+  const auto visited_r2 = static_cast<float>(input.visited.radius_m * input.visited.radius_m);
   for (std::uint32_t i = 0; i < prims.size(); ++i) {
     const Primitive& prim = prims[i];
     float d = cap;
@@ -232,30 +245,58 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     const bool selectable = prim.kind == PrimitiveKind::Regular &&
                             (e.classification == PrimitiveClass::Free ||
                              e.classification == PrimitiveClass::NearCollision);
-    const bool inside = a_g <= cp.preferred_goal_angle_rad;
-    if (selectable && inside && e.cost < best_cost) {
-      best_cost = e.cost;
-      best = i;
-    } else if (selectable && !inside && e.cost < best_outside_cost) {
-      best_outside_cost = e.cost;
-      best_outside = i;
+    if (visited != nullptr && selectable) {
+      const Vec3f end = prim.endpoint.cast<float>();
+      e.revisit = std::any_of(visited->begin(), visited->end(), [&](const Vec3f& p) {
+        return (p - end).squaredNorm() < visited_r2;
+      });
+      out.evaluations[i].revisit = e.revisit;
+    }
+    const int tier = (e.revisit ? 2 : 0) + (a_g <= cp.preferred_goal_angle_rad ? 0 : 1);
+    if (selectable && e.cost < best_cost[tier]) {
+      best_cost[tier] = e.cost;
+      best[tier] = i;
     }
   }
-  if (!best) {
-    best = best_outside;
+  std::optional<std::uint32_t> chosen;
+  int chosen_tier = kTiers;
+  for (int k = 0; k < kTiers && !chosen; ++k) {
+    chosen = best[k];
+    chosen_tier = k;
   }
 
   PositionTarget& t = out.target;
   t = PositionTarget{};
   t.stamp = input.stamp;
   t.mobility_mode = input.mode;
-  out.selected = best;
+  out.selected = chosen;
   const double max_yaw_rate = pp.limits.max_yaw_rate_rad_s;
 
-  if (best) {
+  const VerticalEscapeParams& ve = params_.vertical_escape;
+  if (aerial && ve.min_clearance_m > 0.0 && visited != nullptr && (!chosen || chosen_tier >= 2)) {
+    const auto open = [&](const std::optional<double>& c) { return c && *c > ve.min_clearance_m; };
+    const double dir = open(input.clearance.top_m) ? 1.0 : open(input.clearance.bottom_m) ? -1.0 : 0.0;
+    if (dir != 0.0) {
+      out.status = PlannerStatus::Running;
+      out.reason = dir > 0.0 ? "vertical escape: climbing, every open primitive leads back"
+                             : "vertical escape: descending, every open primitive leads back";
+      out.selected.reset();
+      t.xy_frame = body ? Frame::GravityAlignedBody : Frame::Odometry;
+      t.xy_control = ControlMode::Velocity;
+      t.z_control = ControlMode::Velocity;
+      t.z_frame = ZFrame::Odometry;
+      t.position = start.position;
+      t.velocity = Vec3(0.0, 0.0, dir * ve.speed_mps);
+      t.yaw = start.heading_rad;
+      t.yaw_rate = 0.0;
+      return;
+    }
+  }
+
+  if (chosen) {
     out.status = PlannerStatus::Running;
     out.reason.clear();
-    const Primitive& prim = prims[*best];
+    const Primitive& prim = prims[*chosen];
     const double tl = std::min(params_.target.lookahead_s, prim.trajectory.duration);
     const Vec3 v_look = prim.trajectory.velocity(tl);
     const double heading = horizontalHeading(v_look, horizontalHeading(prim.endpoint - start.position, start.heading_rad));

@@ -211,6 +211,46 @@ TEST(LocalPlanner, BodyFramePlanningCommandsBodyVelocities) {
   EXPECT_NEAR(selectedAzimuth(r), 0.0, 0.1);
 }
 
+// The trail is dead reckoned from the velocity: odometry positions frozen at a stale value (lost
+// localisation) still give the way travelled, behind the vehicle, one point per spacing.
+TEST(LocalPlanner, VisitedTrailIsDeadReckonedFromTheVelocity) {
+  for (const Frame frame : {Frame::Odometry, Frame::GravityAlignedBody}) {
+    LocalPlannerParams params = test::plannerParams();
+    params.planning_frame = frame;
+    params.visited_trail.enabled = true;
+    params.visited_trail.spacing_m = 0.25;
+    params.visited_trail.length_m = 1.5;
+    LocalPlanner lp = test::makeLocalPlanner(params);
+    const double yaw = 0.5;
+    for (int k = 0; k <= 30; ++k) {
+      const double t = 1.0 + 0.1 * k;
+      const State odom = stateAt(t, 7.0, -3.0, yaw, 1.0);  // moving at 1 m/s, position stale
+      ASSERT_EQ(lp.onState(odom), StatePushResult::Accepted);
+      lp.onCloud(scanFrom(tunnel(4.0), stateAt(t, 0.1 * k, 0.0, 0.0)));
+    }
+    const auto& trail = lp.visitedTrail();
+    ASSERT_EQ(trail.size(), 6U) << toString(frame);  // every 0.3 m (0.1 m per cycle) over 1.5 m
+    const Vec3 origin = frame == Frame::Odometry ? Vec3(7.0, -3.0, test::kBodyHeight) : Vec3::Zero();
+    const Vec3 back = frame == Frame::Odometry ? Vec3(-std::cos(yaw), -std::sin(yaw), 0.0)
+                                               : Vec3(-1.0, 0.0, 0.0);
+    for (const Vec3f& p : trail) {
+      const Vec3 rel = p.cast<double>() - origin;
+      EXPECT_NEAR(rel.cross(back).norm(), 0.0, 1e-4) << toString(frame);  // on the line behind
+      EXPECT_GE(rel.dot(back), -1e-6);
+      EXPECT_LE(rel.dot(back), 1.5 + 1e-6);  // no longer than length_m
+    }
+    // A goal in the odometry frame (a mission, not wall following) plans without the trail.
+    lp.setGoal(Goal::inOdometry(Vec3(20.0, 0.0, 0.2)));
+    const State odom = stateAt(4.2, 7.0, -3.0, yaw, 1.0);
+    ASSERT_EQ(lp.onState(odom), StatePushResult::Accepted);
+    lp.onCloud(scanFrom(tunnel(4.0), stateAt(4.2, 3.2, 0.0, 0.0)));
+    EXPECT_TRUE(lp.visitedTrail().empty());
+  }
+  LocalPlannerParams bad = test::plannerParams();
+  bad.visited_trail.radius_m = 0.0;
+  EXPECT_THROW(test::makeLocalPlanner(bad), ConfigError);
+}
+
 }  // namespace
 }  // namespace burrow
 

@@ -250,6 +250,102 @@ TEST(MotionPrimitivePlanner, TrackingCommandsTheSelectedPrimitivesTangent) {
   }
 }
 
+// Planning on an empty world with a visited trail and clearance readings.
+PlanResult planWithTrail(const MotionPrimitivePlannerParams& params, const State& s,
+                         MobilityMode mode, const std::vector<Vec3f>* trail,
+                         const Clearance& clearance = {}) {
+  PointKdTree tree;
+  tree.build({});
+  MotionPrimitivePlanner planner(params);
+  PlanningInput in;
+  in.obstacles = &tree;
+  in.state = s;
+  in.mode = mode;
+  in.clearance = clearance;
+  in.visited = VisitedTrail{trail, 1.0};
+  PlanResult out;
+  planner.plan(in, out);
+  return out;
+}
+
+// A ring of trail points of the given radius around (x, y, z).
+std::vector<Vec3f> trailRing(double x, double y, double z, double radius) {
+  std::vector<Vec3f> ring;
+  for (int i = 0; i < 360; i += 5) {
+    const double a = deg2rad(static_cast<double>(i));
+    ring.emplace_back(static_cast<float>(x + radius * std::cos(a)),
+                      static_cast<float>(y + radius * std::sin(a)), static_cast<float>(z));
+  }
+  return ring;
+}
+
+TEST(MotionPrimitivePlanner, PrimitivesBackOntoTheVisitedTrailAreChosenLast) {
+  const auto params = MotionPrimitivePlannerParams::defaults();
+  const State s = stateAt(0.0, 0.0, 0.0, 0.0);
+  // Nothing visited: straight ahead, towards the body-frame goal.
+  const PlanResult none = planWithTrail(params, s, MobilityMode::Ground, nullptr);
+  ASSERT_TRUE(none.selected);
+  EXPECT_NEAR(selectedAzimuth(none), 0.0, 0.1);
+  // The space ahead was travelled: the way not yet travelled wins although further from the goal.
+  std::vector<Vec3f> ahead;
+  for (double x = 1.0; x <= 3.0; x += 0.25) {
+    ahead.emplace_back(static_cast<float>(x), 0.0F, static_cast<float>(test::kBodyHeight));
+  }
+  const PlanResult r = planWithTrail(params, s, MobilityMode::Ground, &ahead);
+  ASSERT_TRUE(r.selected);
+  EXPECT_FALSE(r.evaluations[*r.selected].revisit);
+  EXPECT_GT(std::abs(selectedAzimuth(r)), 0.4);
+  const Vec3f end = r.primitives.primitives[*r.selected].endpoint.cast<float>();
+  for (const Vec3f& p : ahead) {
+    EXPECT_GE((p - end).norm(), 1.0);
+  }
+  std::size_t revisits = 0;
+  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
+    revisits += r.evaluations[i].revisit ? 1U : 0U;
+  }
+  EXPECT_GT(revisits, 0U);
+  // Everything around visited: the thesis's order again (the goal straight ahead).
+  const auto ring = trailRing(0.0, 0.0, test::kBodyHeight, 2.0);
+  const PlanResult all = planWithTrail(params, s, MobilityMode::Ground, &ring);
+  ASSERT_TRUE(all.selected);
+  EXPECT_TRUE(all.evaluations[*all.selected].revisit);
+  EXPECT_NEAR(selectedAzimuth(all), 0.0, 0.1);
+}
+
+TEST(MotionPrimitivePlanner, VerticalEscapeClimbsOrDescendsWhenOnlyTheWayBackIsOpen) {
+  auto params = MotionPrimitivePlannerParams::defaults();
+  params.vertical_escape.min_clearance_m = 2.0;
+  params.vertical_escape.speed_mps = 0.4;
+  State s = stateAt(0.0, 0.0, 0.0, 0.0);
+  s.position.z() = 1.2;
+  // Every endpoint (the +-15 deg rows end 0.5 m above and below) lies on the trail.
+  const auto ring = trailRing(0.0, 0.0, 1.2, 1.95);
+  const Clearance shaft_above{.bottom_m = 1.2, .top_m = 5.0};
+  const PlanResult up = planWithTrail(params, s, MobilityMode::Aerial, &ring, shaft_above);
+  ASSERT_EQ(up.status, PlannerStatus::Running);
+  EXPECT_FALSE(up.selected);
+  EXPECT_EQ(up.target.z_control, ControlMode::Velocity);
+  EXPECT_DOUBLE_EQ(up.target.velocity.z(), 0.4);
+  EXPECT_DOUBLE_EQ(up.target.velocity.head<2>().norm(), 0.0);
+  const Clearance shaft_below{.bottom_m = 6.0, .top_m = 1.0};
+  const PlanResult down = planWithTrail(params, s, MobilityMode::Aerial, &ring, shaft_below);
+  EXPECT_DOUBLE_EQ(down.target.velocity.z(), -0.4);
+  // A closed tunnel: turn back along the trail as before.
+  const Clearance tunnel_only{.bottom_m = 1.2, .top_m = 1.3};
+  const PlanResult back = planWithTrail(params, s, MobilityMode::Aerial, &ring, tunnel_only);
+  EXPECT_TRUE(back.selected);
+  // Open space that was not travelled, or no trail at all: no escape.
+  std::vector<Vec3f> behind{Vec3f(-2.0F, 0.0F, 1.2F)};
+  EXPECT_TRUE(planWithTrail(params, s, MobilityMode::Aerial, &behind, shaft_above).selected);
+  EXPECT_TRUE(planWithTrail(params, s, MobilityMode::Aerial, nullptr, shaft_above).selected);
+  // Rolling never escapes vertically.
+  EXPECT_TRUE(planWithTrail(params, stateAt(0.0, 0.0, 0.0, 0.0), MobilityMode::Ground, &ring,
+                            shaft_above)
+                  .selected);
+  params.vertical_escape.speed_mps = 0.0;
+  EXPECT_THROW(MotionPrimitivePlanner{params}, ConfigError);
+}
+
 TEST(MotionPrimitivePlanner, TrackingParametersAreValidated) {
   MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
   p.target.track_time_s = 0.0;

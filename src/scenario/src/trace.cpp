@@ -43,14 +43,16 @@ std::string CycleTraceWriter::header() {
          "bottom_clearance_m,top_clearance_m,selected,selected_azimuth_deg,"
          "selected_elevation_deg,selected_min_distance_m,selected_goal_angle_deg,free,"
          "near_collision,collision,infeasible,target_x_m,target_y_m,target_z_m,target_vx_mps,"
-         "target_vy_mps,service_mode,mission_stuck_reason";
+         "target_vy_mps,service_mode,mission_stuck_reason,revisit";
 }
 
 void CycleTraceWriter::onCycle(const CycleView& v) {
   const PlanResult& plan = v.plan;
   std::array<std::size_t, 4> counts{};
+  std::size_t revisit = 0;
   for (const PrimitiveEvaluation& e : plan.evaluations) {
     ++counts[static_cast<std::size_t>(e.classification)];
+    revisit += e.revisit ? 1U : 0U;
   }
   std::string selected;
   std::string azimuth;
@@ -71,14 +73,14 @@ void CycleTraceWriter::onCycle(const CycleView& v) {
   const PositionTarget& tw = v.target_world;
   out_ << fmt::format(
       "{:.2f},{:.3f},{:.3f},{:.3f},{:.1f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},"
-      "{:.3f},{:.3f},{:.3f},{:.3f},{},{}\n",
+      "{:.3f},{:.3f},{:.3f},{:.3f},{},{},{}\n",
       v.t, v.truth.position.x(), v.truth.position.y(), v.truth.position.z(), v.truth.yaw * kDeg,
       toString(v.mode), v.localisation_lost ? 1 : 0, toString(plan.status), csvField(plan.reason),
       v.cloud.points.size(), optionalValue(v.clearance.bottom_m), optionalValue(v.clearance.top_m),
       selected, azimuth, elevation, distance, goal_angle, counts[0], counts[1], counts[2],
       counts[3], tw.position.x(), tw.position.y(), tw.position.z(), tw.velocity.x(),
       tw.velocity.y(), v.service_mode ? toString(*v.service_mode) : std::string_view(),
-      csvField(v.mission_stuck_reason));
+      csvField(v.mission_stuck_reason), revisit);
 }
 
 void CycleTraceWriter::onFinished(const RunResult& /*result*/) {

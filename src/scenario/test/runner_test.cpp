@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "burrow/scenario/report.hpp"
 
 namespace burrow::scenario {
@@ -247,23 +249,33 @@ ScenarioEnvironment suiteStyle(const std::string& name, GeneratorParams generato
   e.vehicle.body.radius_m = 0.25;
   e.planner.local_planner.cloud.max_range_m = 6.0;
   e.planner.local_planner.blind_zone_memory_m = 0.6;
+  e.planner.local_planner.visited_trail.enabled = true;
   e.planner.planner.motion_primitives.cost.preferred_goal_angle_rad = 50.0 * 3.14159265 / 180.0;
+  e.planner.planner.motion_primitives.vertical_escape.min_clearance_m = 2.0;
   return e;
 }
 
-/// The default suite's `<builtin>/hybrid` run with `seed` (same name, options and 60 s timeout as
-/// scenarios/default.yaml), run to completion.
-RunResult suiteHybridRun(const std::string& builtin, std::uint64_t seed) {
+/// The default suite's `<builtin>/<mode>` run with `seed` (same name, options and 60 s timeout
+/// as scenarios/default.yaml; `configure` may change them), run to completion.
+RunResult suiteRun(const std::string& builtin, RunMode mode, std::uint64_t seed,
+                   const std::function<void(ScenarioEnvironment&)>& configure = {}) {
   ScenarioEnvironment e = suiteStyle(builtin, sim::CorridorParams{});  // options; source below
   e.source.kind = EnvironmentSource::Kind::Builtin;
   e.source.builtin = builtin;
   e.source.generator.reset();
   e.timeout_s = 60.0;
+  if (configure) {
+    configure(e);
+  }
   Suite s = suiteOf({e}, seed);
-  s.environments[0].modes = {RunMode::Hybrid};
+  s.environments[0].modes = {mode};
   const auto runs = prepareRuns(s);
   EXPECT_EQ(runs.size(), 1U);
   return runOne(runs.at(0), s.sim);
+}
+
+RunResult suiteHybridRun(const std::string& builtin, std::uint64_t seed) {
+  return suiteRun(builtin, RunMode::Hybrid, seed);
 }
 
 /// Starts rolling on the raised floor of a step, 4 m before it steps down 0.4 m: the lower floor
@@ -348,6 +360,31 @@ TEST(Runner, HybridDescendsNoLowerThanTheReturnsBesideTheBody) {
   const RunResult r = suiteHybridRun("rock_field", 5);
   EXPECT_EQ(r.status, Status::Successful) << r.reason;
   EXPECT_GE(r.take_offs, 1U);
+}
+
+TEST(Runner, WallFollowingTakesTheArmItHasNotBeenDown) {
+  // The suite's y_junction/aerial run: flying into the lower arm first, it turns at its closed
+  // end, and with the visited trail takes the upper arm at the junction instead of the corridor
+  // it came from. Without the trail it shuttled between the start and the lower arm's end.
+  const RunResult r = suiteRun("y_junction", RunMode::Aerial, 1);
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
+  const RunResult thesis = suiteRun("y_junction", RunMode::Aerial, 1, [](ScenarioEnvironment& e) {
+    e.planner.local_planner.visited_trail.enabled = false;
+  });
+  EXPECT_NE(thesis.status, Status::Successful) << thesis.reason;
+  EXPECT_NE(thesis.status, Status::Collided) << thesis.reason;
+}
+
+TEST(Runner, AerialWallFollowingClimbsTheShaftWhenOnlyTheWayBackIsOpen) {
+  // The suite's vertical_shaft/aerial run: at the shaft's foot every open primitive leads back
+  // down the tunnel it came through and the top clearance is 6 m: it climbs on the spot until
+  // the upper tunnel opens ahead. Without the vertical escape it turned back until the timeout.
+  const RunResult r = suiteRun("vertical_shaft", RunMode::Aerial, 1);
+  EXPECT_EQ(r.status, Status::Successful) << r.reason;
+  const RunResult flat = suiteRun("vertical_shaft", RunMode::Aerial, 1, [](ScenarioEnvironment& e) {
+    e.planner.planner.motion_primitives.vertical_escape.min_clearance_m = 0.0;
+  });
+  EXPECT_EQ(flat.status, Status::Timeout) << flat.reason;
 }
 
 TEST(Status, NamesRoundTrip) {

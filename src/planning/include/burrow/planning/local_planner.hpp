@@ -4,6 +4,7 @@
 /// planner node"): state, goal and clearance inputs, a point-cloud cycle that processes the cloud
 /// with the state at the cloud's stamp, builds the KD-tree and runs a Planner strategy.
 
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,21 @@
 #include "burrow/planning/planner.hpp"
 
 namespace burrow {
+
+/// Memory of the way travelled, for wall following (body-frame goals only). The trail is dead
+/// reckoned from the velocity and yaw of the states (no position: it works while localisation
+/// is lost), a point each time the vehicle has moved spacing_m, over the last length_m. Primitives whose endpoint lies
+/// within radius_m of it are chosen only when no other primitive is out of collision, so at a
+/// junction, a doorway or after turning away from a dead end the vehicle takes the way it has
+/// not been (docs/architecture.md). The thesis has no such memory: its body-frame goal turns
+/// with the vehicle, so after the yaw recovery "forward" is the way it came.
+struct VisitedTrailParams {
+  bool enabled{false};
+  double spacing_m{0.25};  ///< distance between trail points [m]
+  double length_m{40.0};   ///< trail kept behind the vehicle [m]
+  double radius_m{1.0};    ///< an endpoint this close to the trail revisits it [m]
+  void validate() const;
+};
 
 struct LocalPlannerParams {
   CloudFilterParams cloud{};
@@ -34,6 +50,7 @@ struct LocalPlannerParams {
   /// vehicle passes within that range vanishes from the instantaneous cloud exactly when it
   /// matters. 0 (the default): the thesis's instantaneous cloud only.
   double blind_zone_memory_m{0.0};
+  VisitedTrailParams visited_trail{};
   void validate() const;
 };
 
@@ -48,6 +65,9 @@ class LocalPlanner {
   void setGoal(const Goal& goal) { goal_ = goal; }
   void setMobilityMode(MobilityMode mode) { mode_ = mode; }
   void setClearance(const Clearance& clearance) { clearance_ = clearance; }
+  /// The visited trail in the planning frame of the last cycle (empty unless the trail is on
+  /// and the goal is in the body frame).
+  [[nodiscard]] const std::vector<Vec3f>& visitedTrail() const { return trail_planning_; }
   /// Forgets all states (e.g. when localisation is reset).
   void resetStates() { history_.clear(); }
 
@@ -68,6 +88,8 @@ class LocalPlanner {
   void wait(double stamp, std::string reason);
   // Blind-zone memory (LocalPlannerParams::blind_zone_memory_m) on processed_.
   void rememberBlindZone(const State& at_stamp);
+  // Dead-reckons the trail with the state at the cloud's stamp and fills trail_planning_.
+  void updateVisitedTrail(const State& at_stamp);
 
   LocalPlannerParams params_;
   std::unique_ptr<Planner> planner_;
@@ -78,6 +100,11 @@ class LocalPlanner {
   std::vector<Vec3f> memory_;  // processed points near the last sensor position (odometry frame)
   std::vector<Vec3f> memory_next_;
   std::optional<State> memory_stamp_;  // state at the stamp of the cloud memory_ belongs to
+  Vec3 reckoned_{Vec3::Zero()};         // dead-reckoned position (odometry axes) [m]
+  std::optional<State> reckoned_state_;  // state the dead reckoning last integrated
+  std::deque<Vec3> trail_;               // visited trail in the dead-reckoned frame
+  double trail_length_{0.0};             // along trail_ [m]
+  std::vector<Vec3f> trail_planning_;    // the trail in the planning frame of the last cycle
   PlanResult result_;
   Goal goal_{Goal::wallFollowing()};
   MobilityMode mode_{MobilityMode::Ground};

@@ -67,11 +67,25 @@ struct TargetParams {
   void validate() const;
 };
 
+/// Vertical escape in aerial mode, with a visited trail (PlanningInput::visited: wall
+/// following): when every primitive out of collision leads back onto the trail or none is out
+/// of collision, and the clearance sensor
+/// reports open space above (else below) beyond min_clearance_m, climb (descend) on the spot
+/// instead of turning back: the way on from the foot of a shaft. The primitives' +-15 degree
+/// rows cannot climb a shaft, and the 360 degree LIDAR always leaves the way back open, so
+/// without the trail this never triggers. min_clearance_m <= 0 (the default): off.
+struct VerticalEscapeParams {
+  double min_clearance_m{0.0};  ///< top (bottom) clearance that opens the escape [m]
+  double speed_mps{0.5};        ///< vertical speed of the escape [m/s] (> 0)
+  void validate() const;
+};
+
 struct MotionPrimitivePlannerParams {
   PrimitiveParams ground{};
   PrimitiveParams aerial{};
   CostParams cost{};
   TargetParams target{};
+  VerticalEscapeParams vertical_escape{};
   /// Default aerial rows {0, +15 deg, -15 deg} and ground non-holonomic limits.
   static MotionPrimitivePlannerParams defaults();
   void validate() const;

@@ -23,6 +23,13 @@ struct Clearance {
   std::optional<double> top_m;     ///< distance to the ceiling above the body origin [m]
 };
 
+/// The way the vehicle came (wall following): a primitive whose endpoint lies within radius_m
+/// of one of these points leads back into space already travelled.
+struct VisitedTrail {
+  const std::vector<Vec3f>* points{nullptr};  ///< trail in the planning frame [m]
+  double radius_m{1.0};                       ///< [m]
+};
+
 /// Everything one planning cycle sees. All geometry is in `frame` (the planning frame).
 struct PlanningInput {
   const PointKdTree* obstacles{nullptr};  ///< processed cloud in the planning frame
@@ -32,6 +39,7 @@ struct PlanningInput {
   MobilityMode mode{MobilityMode::Ground};
   Clearance clearance{};
   double stamp{0.0};  ///< time of the cycle [s]
+  VisitedTrail visited{};  ///< empty (points null): no memory of the way travelled
 };
 
 /// Classification of a primitive by the cost function (thesis Algorithm "updated cost function").
@@ -46,6 +54,7 @@ struct PrimitiveEvaluation {
   double min_distance_m{0.0};      ///< d_c, capped at the near-collision buffer [m]
   double goal_angle_rad{0.0};      ///< a_g [rad]
   PrimitiveClass classification{PrimitiveClass::Free};
+  bool revisit{false};  ///< the endpoint lies on the visited trail (PlanningInput::visited)
 };
 
 /// Output of a planning cycle.
