@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "burrow/cloud/synthetic_scan.hpp"
 #include "burrow/core/angles.hpp"
@@ -72,6 +73,45 @@ void BM_PlannerCycle(benchmark::State& st) {
   st.SetLabel(std::string(toString(mode)));
 }
 BENCHMARK(BM_PlannerCycle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The primitive evaluation and selection alone on the cycle's KD-tree, without (0) and with (1)
+// a full visited trail (LocalPlannerParams::visited_trail defaults: 40 m behind the vehicle,
+// one point per 0.25 m = 161 points): the cost of the revisit check per primitive.
+void BM_PrimitiveSelectionVisitedTrail(benchmark::State& st) {
+  const auto mode = st.range(0) == 0 ? MobilityMode::Aerial : MobilityMode::Ground;
+  const State s = vehicleState(mode);
+  LocalPlanner local(plannerParams(), std::make_unique<MotionPrimitivePlanner>());
+  local.setMobilityMode(mode);
+  local.onState(s);
+  local.onCloud(tunnelScan(s));
+  std::vector<Vec3f> trail;
+  for (double back = 40.0; back >= 0.0; back -= 0.25) {
+    trail.push_back((s.position - back * Vec3(std::cos(s.yaw), std::sin(s.yaw), 0.0)).cast<float>());
+  }
+  PlanningInput in;
+  in.obstacles = &local.obstacles();
+  in.state = s;
+  in.mode = mode;
+  in.stamp = s.stamp;
+  if (st.range(1) != 0) {
+    in.visited = VisitedTrail{&trail, 1.0};
+  }
+  MotionPrimitivePlanner planner;
+  PlanResult out;
+  for (auto _ : st) {
+    planner.plan(in, out);
+    benchmark::DoNotOptimize(out.selected);
+  }
+  st.counters["trail_points"] = st.range(1) != 0 ? static_cast<double>(trail.size()) : 0.0;
+  st.counters["primitives"] = static_cast<double>(out.evaluations.size());
+  st.SetLabel(std::string(toString(mode)) + (st.range(1) != 0 ? " + trail" : ""));
+}
+BENCHMARK(BM_PrimitiveSelectionVisitedTrail)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 // The same pipeline with PCL: range filter, transforms, VoxelGrid with a minimum count,
 // KdTreeFLANN, and a full 1-NN query for every sample of every primitive.
