@@ -65,15 +65,19 @@ TEST(CostFunction, InvalidParametersThrowWithTheField) {
 
 // Planning directly on a tree, without the cloud pipeline.
 PlanResult planOn(const std::vector<Vec3f>& obstacles, const State& s, MobilityMode mode,
-                  const Goal& goal = Goal::wallFollowing()) {
+                  const Goal& goal = Goal::wallFollowing(),
+                  const MotionPrimitivePlannerParams& params = MotionPrimitivePlannerParams::defaults(),
+                  const VisitedTrail& visited = {}, const Clearance& clearance = {}) {
   PointKdTree tree;
   tree.build(obstacles);
-  MotionPrimitivePlanner planner;
+  MotionPrimitivePlanner planner(params);
   PlanningInput in;
   in.obstacles = &tree;
   in.state = s;
   in.mode = mode;
   in.goal = goal;
+  in.visited = visited;
+  in.clearance = clearance;
   PlanResult out;
   planner.plan(in, out);
   return out;
@@ -211,17 +215,7 @@ PlanResult planTracking(const State& s, MobilityMode mode, const Goal& goal, dou
   MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
   p.target.track = true;
   p.target.track_speed_mps = speed;
-  PointKdTree tree;
-  tree.build({});
-  MotionPrimitivePlanner planner(p);
-  PlanningInput in;
-  in.obstacles = &tree;
-  in.state = s;
-  in.mode = mode;
-  in.goal = goal;
-  PlanResult out;
-  planner.plan(in, out);
-  return out;
+  return planOn({}, s, mode, goal, p);
 }
 
 TEST(MotionPrimitivePlanner, TrackingCommandsTheSelectedPrimitivesTangent) {
@@ -254,18 +248,7 @@ TEST(MotionPrimitivePlanner, TrackingCommandsTheSelectedPrimitivesTangent) {
 PlanResult planWithTrail(const MotionPrimitivePlannerParams& params, const State& s,
                          MobilityMode mode, const std::vector<Vec3f>* trail,
                          const Clearance& clearance = {}) {
-  PointKdTree tree;
-  tree.build({});
-  MotionPrimitivePlanner planner(params);
-  PlanningInput in;
-  in.obstacles = &tree;
-  in.state = s;
-  in.mode = mode;
-  in.clearance = clearance;
-  in.visited = VisitedTrail{trail, 1.0};
-  PlanResult out;
-  planner.plan(in, out);
-  return out;
+  return planOn({}, s, mode, Goal::wallFollowing(), params, VisitedTrail{trail, 1.0}, clearance);
 }
 
 // A ring of trail points of the given radius around (x, y, z).
