@@ -115,6 +115,14 @@ void LocalPlanner::rememberBlindZone(const State& at_stamp) {
   memory_.swap(memory_next_);
 }
 
+void LocalPlanner::clearVisitedTrail() {
+  trail_.clear();
+  trail_length_ = 0.0;
+  trail_planning_.clear();
+  reckoned_state_.reset();
+  reckoned_ = Vec3::Zero();
+}
+
 void LocalPlanner::updateVisitedTrail(const State& s) {
   trail_planning_.clear();
   const VisitedTrailParams& p = params_.visited_trail;

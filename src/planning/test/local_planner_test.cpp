@@ -245,6 +245,13 @@ TEST(LocalPlanner, VisitedTrailIsDeadReckonedFromTheVelocity) {
     ASSERT_EQ(lp.onState(odom), StatePushResult::Accepted);
     lp.onCloud(scanFrom(tunnel(4.0), stateAt(4.2, 3.2, 0.0, 0.0)));
     EXPECT_TRUE(lp.visitedTrail().empty());
+    // Back to wall following after clearing: the trail starts again at the vehicle.
+    lp.clearVisitedTrail();
+    lp.setGoal(Goal::wallFollowing());
+    ASSERT_EQ(lp.onState(stateAt(4.3, 7.0, -3.0, yaw, 1.0)), StatePushResult::Accepted);
+    lp.onCloud(scanFrom(tunnel(4.0), stateAt(4.3, 3.3, 0.0, 0.0)));
+    ASSERT_EQ(lp.visitedTrail().size(), 1U) << toString(frame);
+    EXPECT_NEAR((lp.visitedTrail()[0].cast<double>() - origin).norm(), 0.0, 1e-4);
   }
   LocalPlannerParams bad = test::plannerParams();
   bad.visited_trail.radius_m = 0.0;

@@ -68,6 +68,9 @@ class LocalPlanner {
   /// The visited trail in the planning frame of the last cycle (empty unless the trail is on
   /// and the goal is in the body frame).
   [[nodiscard]] const std::vector<Vec3f>& visitedTrail() const { return trail_planning_; }
+  /// Forgets the way travelled (a new mission). resetStates() keeps it: it is dead reckoned
+  /// from velocities, not positions.
+  void clearVisitedTrail();
   /// Forgets all states (e.g. when localisation is reset).
   void resetStates() { history_.clear(); }
 
