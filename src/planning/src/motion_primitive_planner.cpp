@@ -187,8 +187,8 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const std::uint32_t n_samples = out.primitives.samples_per_primitive;
   out.evaluations.resize(prims.size());
   const float cap = static_cast<float>(cp.near_collision_buffer_m) * 1.0001F;
-  const PointKdTree* tree = input.obstacles;
   const float col = static_cast<float>(cp.collision_buffer_m);
+  const PointKdTree* tree = input.obstacles;
 
   const bool body = input.frame != Frame::Odometry;
   constexpr double kLineSpacing = 0.1;

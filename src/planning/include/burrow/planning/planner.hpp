@@ -64,7 +64,7 @@ struct PlanResult {
   std::optional<std::uint32_t> selected;       ///< index into primitives.primitives
   PrimitiveSet primitives;                     ///< every primitive considered (may be empty for baselines)
   std::vector<PrimitiveEvaluation> evaluations;  ///< one per primitive
-  std::string reason;                          ///< why Waiting/Stuck, empty when Running
+  std::string reason;  ///< why Waiting/Stuck; when Running empty, or what a special command does
 };
 
 /// A local planner strategy. Implementations are deterministic and hold scratch memory, so one
