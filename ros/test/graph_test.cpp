@@ -745,7 +745,9 @@ TEST_F(Graph, SimNodeDrivesThePlannerThroughACorridor) {
   ASSERT_TRUE(spinUntil([&] { return status.msg && status.msg->data != "in progress"; }, 240s))
       << "no terminal status; last: " << (status.msg ? status.msg->data : std::string("none"));
   EXPECT_EQ(status.msg->data, "successful");
-  EXPECT_GT(target.count, 10);
+  // Latest<> keeps one message: the count is the callbacks the spin loop caught (10 in 1 of ~30
+  // runs), not the setpoints sent, so only check they flow.
+  EXPECT_GE(target.count, 5);
   ros::param::del("/use_sim_time");
 }
 
@@ -776,8 +778,7 @@ TEST_F(Graph, SimNodeDrivesTheHybridStackThroughACorridor) {
   ASSERT_TRUE(spinUntil([&] { return status.msg && status.msg->data != "in progress"; }, 240s))
       << "no terminal status; last: " << (status.msg ? status.msg->data : std::string("none"));
   EXPECT_EQ(status.msg->data, "successful");
-  // The relayed setpoints: between 10 and ~20 in a 7 s run (the subscriber may connect after the
-  // first ones, and rolling direct setpoints are not relayed), so only check they flow.
+  // Counted as caught by the spin loop (Latest<> keeps one message), so only check they flow.
   EXPECT_GE(target.count, 5) << "relayed setpoints";
   EXPECT_NE(std::find(modes.begin(), modes.end(), "drive_to"), modes.end())
       << "rolled along the open corridor";
