@@ -4,19 +4,18 @@
 
 #include "burrow/core/error.hpp"
 #include "burrow/core/transform.hpp"
+#include "require.hpp"
 
 namespace burrow {
 
 void VisitedTrailParams::validate() const {
-  const auto check = [](double v, double hi, const char* key) {
-    if (!(v > 0.0 && v <= hi)) {
-      throw ConfigError(std::string("local_planner.visited_trail.") + key + " must be in (0, " +
-                        std::to_string(hi) + "] (got " + std::to_string(v) + ")");
-    }
-  };
-  check(spacing_m, 10.0, "spacing_m");
-  check(length_m, 10000.0, "length_m");
-  check(radius_m, 100.0, "radius_m");
+  using detail::require;
+  require(spacing_m > 0.0 && spacing_m <= 10.0, "local_planner.visited_trail.spacing_m", spacing_m,
+          "must be in (0, 10]");
+  require(length_m > 0.0 && length_m <= 10000.0, "local_planner.visited_trail.length_m", length_m,
+          "must be in (0, 10000]");
+  require(radius_m > 0.0 && radius_m <= 100.0, "local_planner.visited_trail.radius_m", radius_m,
+          "must be in (0, 100]");
 }
 
 void LocalPlannerParams::validate() const {
