@@ -74,6 +74,51 @@ void BM_PlannerCycle(benchmark::State& st) {
 }
 BENCHMARK(BM_PlannerCycle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The aerial cycle with the suite's clearance planes (1 m squares, 0.1 m apart, 0.9 m below and
+// 1.8 m above: 242 points more in the KD-tree); compare with BM_PlannerCycle/0.
+void BM_PlannerCycleClearancePlanes(benchmark::State& st) {
+  const State s = vehicleState(MobilityMode::Aerial);
+  const PointCloud cloud = tunnelScan(s);
+  LocalPlannerParams params = plannerParams();
+  params.clearance_planes =
+      ClearancePlaneParams{.enabled = true, .half_size_m = 0.5, .spacing_m = 0.1};
+  LocalPlanner planner(params, std::make_unique<MotionPrimitivePlanner>());
+  planner.setMobilityMode(MobilityMode::Aerial);
+  planner.setClearance(Clearance{1.2, 1.8});
+  planner.onState(s);
+  for (auto _ : st) {
+    const PlanResult& r = planner.onCloud(cloud);
+    benchmark::DoNotOptimize(r.selected);
+  }
+  st.counters["points_used"] = static_cast<double>(planner.processedCloud().points.size());
+}
+BENCHMARK(BM_PlannerCycleClearancePlanes)->Unit(benchmark::kMicrosecond);
+
+// One tracking command (LocalPlanner::command(), called every simulator step): the selected
+// primitive sampled at the elapsed time, with the latest state. Rolling (0) and flying (1).
+void BM_TrackingCommand(benchmark::State& st) {
+  const auto mode = st.range(0) == 0 ? MobilityMode::Ground : MobilityMode::Aerial;
+  const State s = vehicleState(mode);
+  LocalPlannerParams params = plannerParams();
+  params.tracking.enabled = true;
+  LocalPlanner planner(params, std::make_unique<MotionPrimitivePlanner>());
+  planner.setMobilityMode(mode);
+  planner.onState(s);
+  planner.onCloud(tunnelScan(s));
+  if (!planner.tracking()) {
+    st.SkipWithError("nothing to track");
+    return;
+  }
+  double t = s.stamp;
+  for (auto _ : st) {
+    t = t < s.stamp + 0.1 ? t + 1e-4 : s.stamp;
+    const PositionTarget c = planner.command(t);
+    benchmark::DoNotOptimize(c.velocity);
+  }
+  st.SetLabel(std::string(toString(mode)));
+}
+BENCHMARK(BM_TrackingCommand)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
+
 // The primitive evaluation and selection alone on the cycle's KD-tree, without (0) and with (1)
 // a full visited trail (LocalPlannerParams::visited_trail defaults: 40 m behind the vehicle,
 // one point per 0.25 m = 161 points): the cost of the revisit check per primitive.

@@ -115,7 +115,9 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
   n.rejectUnknownKeys({"kind", "motion_primitives", "wall_follower", "potential_field"});
   n.read("kind", c.kind);
   if (auto mp = n.optionalChild("motion_primitives")) {
-    mp->rejectUnknownKeys({"ground", "aerial", "cost", "target", "vertical_escape"});
+    mp->rejectUnknownKeys(
+        {"ground", "aerial", "cost", "target", "vertical_escape", "goal_primitive"});
+    mp->read("goal_primitive", c.motion_primitives.goal_primitive);
     if (auto v = mp->optionalChild("vertical_escape")) {
       v->rejectUnknownKeys({"min_clearance_m", "speed_mps"});
       v->read("min_clearance_m", c.motion_primitives.vertical_escape.min_clearance_m);
@@ -135,13 +137,9 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
       cost->read("goal_weight", c.motion_primitives.cost.goal_weight);
     }
     if (auto t = mp->optionalChild("target")) {
-      t->rejectUnknownKeys({"control", "lookahead_s", "position_lookahead_s", "track", "track_time_s",
-                            "track_speed_mps", "check_command_m"});
+      t->rejectUnknownKeys({"control", "lookahead_s", "position_lookahead_s", "check_command_m"});
       t->read("check_command_m", c.motion_primitives.target.check_command_m);
       t->read("position_lookahead_s", c.motion_primitives.target.position_lookahead_s);
-      t->read("track", c.motion_primitives.target.track);
-      t->read("track_time_s", c.motion_primitives.target.track_time_s);
-      t->read("track_speed_mps", c.motion_primitives.target.track_speed_mps);
       t->readEnum("control", c.motion_primitives.target.odometry_control, parseControlMode, "position, velocity");
       t->read("lookahead_s", c.motion_primitives.target.lookahead_s);
     }
@@ -198,8 +196,9 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
 }
 
 void readLocalPlannerParams(const YamlNode& n, LocalPlannerParams& p) {
-  n.rejectUnknownKeys({"planning_frame", "truncate_ground_in_ground_mode", "truncate_ground_in_aerial_mode",
-                       "kd_leaf_size", "blind_zone_memory_m", "visited_trail", "cloud", "history"});
+  n.rejectUnknownKeys({"planning_frame", "truncate_ground_in_ground_mode",
+                       "truncate_ground_in_aerial_mode", "kd_leaf_size", "blind_zone_memory_m",
+                       "visited_trail", "tracking", "clearance_planes", "cloud", "history"});
   n.read("blind_zone_memory_m", p.blind_zone_memory_m);
   if (auto t = n.optionalChild("visited_trail")) {
     t->rejectUnknownKeys({"enabled", "spacing_m", "length_m", "radius_m"});
@@ -207,6 +206,23 @@ void readLocalPlannerParams(const YamlNode& n, LocalPlannerParams& p) {
     t->read("spacing_m", p.visited_trail.spacing_m);
     t->read("length_m", p.visited_trail.length_m);
     t->read("radius_m", p.visited_trail.radius_m);
+  }
+  if (auto c = n.optionalChild("clearance_planes")) {
+    c->rejectUnknownKeys({"enabled", "half_size_m", "spacing_m"});
+    c->read("enabled", p.clearance_planes.enabled);
+    c->read("half_size_m", p.clearance_planes.half_size_m);
+    c->read("spacing_m", p.clearance_planes.spacing_m);
+  }
+  if (auto t = n.optionalChild("tracking")) {
+    t->rejectUnknownKeys({"enabled", "position_gain_1_s", "heading_gain_1_s", "heading_lookahead_s",
+                          "max_yaw_rate_rad_s", "min_tangent_speed_mps", "max_state_age_s"});
+    t->read("enabled", p.tracking.enabled);
+    t->read("position_gain_1_s", p.tracking.position_gain_1_s);
+    t->read("heading_gain_1_s", p.tracking.heading_gain_1_s);
+    t->read("heading_lookahead_s", p.tracking.heading_lookahead_s);
+    t->read("max_yaw_rate_rad_s", p.tracking.max_yaw_rate_rad_s);
+    t->read("min_tangent_speed_mps", p.tracking.min_tangent_speed_mps);
+    t->read("max_state_age_s", p.tracking.max_state_age_s);
   }
   n.readEnum("planning_frame", p.planning_frame, parseFrame, "odometry, gravity_aligned_body");
   n.read("truncate_ground_in_ground_mode", p.truncate_ground_in_ground_mode);

@@ -21,11 +21,14 @@ local_planner:
     dust: {enabled: true, variance_threshold_m2: 0.05}
   history: {max_gap_s: 0.3}
   visited_trail: {enabled: true, spacing_m: 0.3, length_m: 25, radius_m: 0.8}
+  tracking: {enabled: true, position_gain_1_s: 1.5, heading_gain_1_s: 3, heading_lookahead_s: 0.4,
+             max_yaw_rate_rad_s: 1.2, min_tangent_speed_mps: 0.1, max_state_age_s: 0.2}
+  clearance_planes: {enabled: true, half_size_m: 0.6, spacing_m: 0.15}
 planner:
   kind: motion_primitives
   motion_primitives:
     cost: {collision_buffer_m: 0.35, near_collision_buffer_m: 0.7, goal_weight: 1.0}
-    target: {control: velocity, lookahead_s: 0.4, track: true, track_time_s: 0.1, track_speed_mps: 1.2}
+    target: {control: velocity, lookahead_s: 0.4, position_lookahead_s: 0.8}
     ground:
       horizon_m: 2.5
       azimuth_count: 61
@@ -34,6 +37,7 @@ planner:
     aerial:
       elevations_deg: [0, 15, -15]
     vertical_escape: {min_clearance_m: 2.5, speed_mps: 0.4}
+    goal_primitive: true
   wall_follower: {side: left, desired_distance_m: 0.3}
 )";
 
@@ -48,9 +52,7 @@ TEST(PlannerConfig, ReadsEveryLevel) {
   EXPECT_DOUBLE_EQ(c.local_planner.history.max_gap_s, 0.3);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.cost.collision_buffer_m, 0.35);
   EXPECT_EQ(c.planner.motion_primitives.target.odometry_control, ControlMode::Velocity);
-  EXPECT_TRUE(c.planner.motion_primitives.target.track);
-  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.target.track_time_s, 0.1);
-  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.target.track_speed_mps, 1.2);
+  EXPECT_DOUBLE_EQ(c.planner.motion_primitives.target.position_lookahead_s, 0.8);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.ground.horizon_m, 2.5);
   EXPECT_NEAR(c.planner.motion_primitives.ground.fov_rad, 86.0 * std::numbers::pi / 180.0, 1e-12);
   EXPECT_EQ(c.planner.motion_primitives.aerial.elevations_rad.size(), 3U);
@@ -59,8 +61,20 @@ TEST(PlannerConfig, ReadsEveryLevel) {
   EXPECT_DOUBLE_EQ(c.local_planner.visited_trail.spacing_m, 0.3);
   EXPECT_DOUBLE_EQ(c.local_planner.visited_trail.length_m, 25.0);
   EXPECT_DOUBLE_EQ(c.local_planner.visited_trail.radius_m, 0.8);
+  const TrackingParams& tr = c.local_planner.tracking;
+  EXPECT_TRUE(tr.enabled);
+  EXPECT_DOUBLE_EQ(tr.position_gain_1_s, 1.5);
+  EXPECT_DOUBLE_EQ(tr.heading_gain_1_s, 3.0);
+  EXPECT_DOUBLE_EQ(tr.heading_lookahead_s, 0.4);
+  EXPECT_DOUBLE_EQ(tr.max_yaw_rate_rad_s, 1.2);
+  EXPECT_DOUBLE_EQ(tr.min_tangent_speed_mps, 0.1);
+  EXPECT_DOUBLE_EQ(tr.max_state_age_s, 0.2);
+  EXPECT_TRUE(c.local_planner.clearance_planes.enabled);
+  EXPECT_DOUBLE_EQ(c.local_planner.clearance_planes.half_size_m, 0.6);
+  EXPECT_DOUBLE_EQ(c.local_planner.clearance_planes.spacing_m, 0.15);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.vertical_escape.min_clearance_m, 2.5);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.vertical_escape.speed_mps, 0.4);
+  EXPECT_TRUE(c.planner.motion_primitives.goal_primitive);
   EXPECT_NE(makePlanner(c.planner), nullptr);
 }
 
@@ -102,6 +116,12 @@ TEST(PlannerConfig, BadValuesNameFileLineKeyAndValue) {
   m = errorOf("local_planner:\n  visited_trail: {radius_m: -1}\n");
   EXPECT_NE(m.find("visited_trail.radius_m"), std::string::npos) << m;
   EXPECT_NE(m.find("-1"), std::string::npos) << m;
+  m = errorOf("local_planner:\n  tracking: {position_gain_1_s: -2}\n");
+  EXPECT_NE(m.find("tracking.position_gain_1_s"), std::string::npos) << m;
+  m = errorOf("local_planner:\n  tracking: {gain: 1}\n");
+  EXPECT_NE(m.find("gain"), std::string::npos) << m;
+  m = errorOf("local_planner:\n  clearance_planes: {spacing_m: 5}\n");
+  EXPECT_NE(m.find("clearance_planes.spacing_m"), std::string::npos) << m;
   m = errorOf("local_planner:\n  visited_trail: {enabled: sometimes}\n");
   EXPECT_NE(m.find("enabled"), std::string::npos) << m;
   m = errorOf("planner:\n  motion_primitives:\n    vertical_escape: {speed_mps: 0}\n");

@@ -1,5 +1,6 @@
 #include "burrow/planning/local_planner.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "burrow/core/error.hpp"
@@ -18,8 +19,18 @@ void VisitedTrailParams::validate() const {
           "must be in (0, 100]");
 }
 
+void ClearancePlaneParams::validate() const {
+  using detail::require;
+  require(half_size_m > 0.0 && half_size_m <= 10.0, "local_planner.clearance_planes.half_size_m",
+          half_size_m, "must be in (0, 10]");
+  require(spacing_m >= 0.01 && spacing_m <= half_size_m, "local_planner.clearance_planes.spacing_m",
+          spacing_m, "must be in [0.01, half_size_m]");
+}
+
 void LocalPlannerParams::validate() const {
   visited_trail.validate();
+  clearance_planes.validate();
+  tracking.validate();
   cloud.validate();
   try {
     history.validate();
@@ -114,6 +125,33 @@ void LocalPlanner::rememberBlindZone(const State& at_stamp) {
   memory_.swap(memory_next_);
 }
 
+void LocalPlanner::addClearancePlanes(const State& s) {
+  const ClearancePlaneParams& p = params_.clearance_planes;
+  if (!p.enabled || mode_ != MobilityMode::Aerial) {
+    return;
+  }
+  const bool odometry = params_.planning_frame == Frame::Odometry;
+  const Vec3 origin = odometry ? s.position : Vec3::Zero();
+  const auto n = static_cast<int>(std::floor(p.half_size_m / p.spacing_m + 1e-9));
+  const auto plane = [&](double dz) {
+    for (int i = -n; i <= n; ++i) {
+      for (int j = -n; j <= n; ++j) {
+        processed_.points.push_back(
+            (origin + Vec3(i * p.spacing_m, j * p.spacing_m, dz)).cast<float>());
+      }
+    }
+  };
+  const auto usable = [](const std::optional<double>& c) {
+    return c && std::isfinite(*c) && *c >= 0.0;
+  };
+  if (usable(clearance_.bottom_m)) {
+    plane(-*clearance_.bottom_m);
+  }
+  if (usable(clearance_.top_m)) {
+    plane(*clearance_.top_m);
+  }
+}
+
 void LocalPlanner::clearVisitedTrail() {
   trail_.clear();
   trail_length_ = 0.0;
@@ -177,6 +215,7 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
   }
   rememberBlindZone(*at_stamp);
   updateVisitedTrail(*at_stamp);
+  addClearancePlanes(*at_stamp);
   tree_.build(processed_.points);
 
   auto now = history_.latest();
@@ -197,7 +236,31 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
     input.visited = VisitedTrail{&trail_planning_, params_.visited_trail.radius_m};
   }
   planner_->plan(input, result_);
+  plan_start_ = input.state;
   return result_;
+}
+
+bool LocalPlanner::tracking() const {
+  if (!params_.tracking.enabled || result_.status != PlannerStatus::Running || !result_.selected) {
+    return false;
+  }
+  const auto& prims = result_.primitives.primitives;
+  return *result_.selected < prims.size() &&
+         prims[*result_.selected].kind == PrimitiveKind::Regular;
+}
+
+PositionTarget LocalPlanner::command(double stamp) const {
+  if (!tracking()) {
+    return result_.target;
+  }
+  const TrackingReference ref{
+      .trajectory = result_.primitives.primitives[*result_.selected].trajectory,
+      .frame = params_.planning_frame,
+      .start = plan_start_,
+      .mode = result_.target.mobility_mode};
+  const auto latest = history_.latest();
+  return trackTrajectory(ref, latest ? std::optional<State>(*latest) : std::nullopt, stamp,
+                         params_.tracking);
 }
 
 }  // namespace burrow

@@ -58,10 +58,6 @@ void TargetParams::validate() const {
           "must be > 0");
   require(std::isfinite(position_lookahead_s), "target.position_lookahead_s", position_lookahead_s,
           "must be finite");
-  require(std::isfinite(track_time_s) && track_time_s > 0.0, "target.track_time_s", track_time_s,
-          "must be > 0");
-  require(std::isfinite(track_speed_mps), "target.track_speed_mps", track_speed_mps,
-          "must be finite");
   require(std::isfinite(check_command_m) && check_command_m >= 0.0 && check_command_m <= 100.0,
           "target.check_command_m", check_command_m, "must be in [0, 100]");
 }
@@ -128,9 +124,7 @@ Vec3 MotionPrimitivePlanner::commandDirection(const Primitive& prim, const Primi
                                               bool ground, bool body) const {
   const TargetParams& tp = params_.target;
   Vec3 d = Vec3::Zero();
-  if (tp.track) {
-    d = prim.trajectory.velocity(std::min(tp.track_time_s, prim.trajectory.duration));
-  } else if (ground || body || tp.odometry_control == ControlMode::Velocity) {
+  if (ground || body || tp.odometry_control == ControlMode::Velocity) {
     // Rolling, the appendix turns the heading to the commanded yaw (the tangent at lookahead_s)
     // and drives along it, whatever the position.
     d = prim.trajectory.velocity(std::min(tp.lookahead_s, prim.trajectory.duration));
@@ -147,29 +141,65 @@ Vec3 MotionPrimitivePlanner::commandDirection(const Primitive& prim, const Primi
   return n > 1e-9 ? Vec3(d / n) : Vec3::Zero();
 }
 
-void MotionPrimitivePlanner::trackPrimitive(const Primitive& prim, bool ground,
-                                            PositionTarget& t) const {
-  const TargetParams& tp = params_.target;
-  const double ts = std::min(tp.track_time_s, prim.trajectory.duration);
-  Vec3 v = prim.trajectory.velocity(ts);
-  const Vec3 a = prim.trajectory.acceleration(ts);
+std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
+    const PrimitiveStart& start, const Vec3& goal, bool ground, const PointKdTree* tree,
+    PlanResult& out) const {
+  const PrimitiveParams& pp = ground ? ground_.params() : aerial_.params();
+  Vec3 end = goal;
+  Vec3 v0 = start.velocity;
+  Vec3 a0 = start.acceleration;
   if (ground) {
-    v.z() = 0.0;
+    end.z() = start.position.z();
+    v0.z() = 0.0;
+    a0.z() = 0.0;
   }
-  const double speed = v.norm();
-  // Time scale from the primitive's clock to the commanded traversal of the same path.
-  const double scale = tp.track_speed_mps > 0.0 && speed > 1e-6 ? tp.track_speed_mps / speed : 1.0;
-  t.xy_control = ControlMode::Velocity;
-  t.z_control = ControlMode::Velocity;
-  t.velocity = v * scale;
-  if (ground) {
-    // Rolling: the turn rate of the path's tangent, |v x a|_z / |v_xy|^2, on the same clock.
-    const double h2 = v.x() * v.x() + v.y() * v.y();
-    if (h2 > 1e-6) {
-      const double max_rate = params_.ground.limits.max_yaw_rate_rad_s * std::max(scale, 1.0);
-      t.yaw_rate = std::clamp((v.x() * a.y() - v.y() * a.x()) / h2 * scale, -max_rate, max_rate);
+  const double dist = (end - start.position).norm();
+  constexpr double kMinGoalDistance = 0.2;  // closer goals are reached, not flown to [m]
+  if (!(dist > kMinGoalDistance && dist < pp.horizon_m) || !end.allFinite() || tree == nullptr) {
+    return std::nullopt;
+  }
+  // Coming to rest at the goal: twice the nominal time keeps the peak speed near the nominal.
+  const double duration = std::max(2.0 * dist / pp.speed_mps, 0.5);
+  Primitive prim;
+  prim.trajectory =
+      Trajectory3::fromBoundary(start.position, v0, a0, end, Vec3::Zero(), Vec3::Zero(), duration);
+  prim.endpoint = end;
+  prim.direction = (end - start.position) / dist;
+  prim.azimuth_rad =
+      angleDifference(std::atan2(prim.direction.y(), prim.direction.x()), start.heading_rad);
+  prim.elevation_rad = std::asin(std::clamp(prim.direction.z(), -1.0, 1.0));
+  prim.kind = PrimitiveKind::Regular;
+  prim.feasible = isFeasible(prim.trajectory, pp.limits, pp.samples);
+  if (!prim.feasible) {
+    return std::nullopt;
+  }
+  const CostParams& cp = params_.cost;
+  const auto cap = static_cast<float>(cp.near_collision_buffer_m) * 1.0001F;
+  const auto col = static_cast<float>(cp.collision_buffer_m);
+  const std::uint32_t n = out.primitives.samples_per_primitive;
+  float d = cap;
+  const std::size_t first = out.primitives.samples.size();
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double t = duration * static_cast<double>(k + 1) / static_cast<double>(n);
+    const Vec3f q = prim.trajectory.position(t).cast<float>();
+    out.primitives.samples.push_back(q);
+    if (!tree->empty() && d > col) {
+      if (const NearestResult r = tree->nearest(q, d); r.found) {
+        d = r.distance;
+      }
     }
   }
+  if (d <= col) {
+    out.primitives.samples.resize(first);
+    return std::nullopt;
+  }
+  const double d_c = std::min<double>(d, cp.near_collision_buffer_m + 1e-6);
+  PrimitiveEvaluation e =
+      cost(d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c, 0.0, cp);
+  e.min_distance_m = d_c;
+  out.primitives.primitives.push_back(prim);
+  out.evaluations.push_back(e);
+  return static_cast<std::uint32_t>(out.primitives.primitives.size() - 1);
 }
 
 void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
@@ -264,6 +294,12 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     chosen = best[k];
     chosen_tier = k;
   }
+  if (!chosen && params_.goal_primitive && input.goal.frame == Frame::Odometry) {
+    chosen = appendGoalPrimitive(start, goal, !aerial, tree, out);
+    if (chosen) {
+      chosen_tier = 0;
+    }
+  }
 
   PositionTarget& t = out.target;
   t = PositionTarget{};
@@ -315,9 +351,6 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
       t.xy_frame = Frame::Odometry;
       t.xy_control = params_.target.odometry_control;
       t.z_control = params_.target.odometry_control;
-    }
-    if (params_.target.track) {
-      trackPrimitive(prim, !aerial, t);
     }
     if (!aerial) {
       t.velocity.z() = 0.0;

@@ -299,5 +299,88 @@ TEST(LocalPlanner, BlindZoneMemoryKeepsPointsTheLidarCanNoLongerSee) {
   }
 }
 
+TEST(LocalPlanner, CommandTracksTheSelectedPrimitiveBetweenCycles) {
+  for (const bool tracking : {false, true}) {
+    LocalPlannerParams params = test::plannerParams();
+    params.tracking.enabled = tracking;
+    auto lp = makeLocalPlanner(params);
+    const State s = stateAt(1.0, 0.0, 0.0, 0.0, 0.5);
+    ASSERT_EQ(lp.onState(s), StatePushResult::Accepted);
+    const PlanResult& r = lp.onCloud(scanFrom(tunnel(4.0), s));
+    ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+    EXPECT_EQ(lp.tracking(), tracking);
+    const PositionTarget c = lp.command(1.05);
+    if (!tracking) {
+      // The thesis: the cycle's target, held until the next cycle.
+      EXPECT_EQ(c.xy_control, r.target.xy_control);
+      EXPECT_EQ(c.position, r.target.position);
+      continue;
+    }
+    const Trajectory3& traj = r.primitives.primitives.at(*r.selected).trajectory;
+    EXPECT_EQ(c.xy_control, ControlMode::Velocity);
+    EXPECT_EQ(c.xy_frame, Frame::Odometry);
+    EXPECT_NEAR((c.position - traj.position(0.05)).norm(), 0.0, 1e-9);
+    EXPECT_GT(c.velocity.x(), 0.4);
+    EXPECT_LT(c.velocity.norm(), 1.6);
+  }
+}
+
+TEST(LocalPlanner, CommandFallsBackToTheCycleTargetWhenNothingCanBeTracked) {
+  LocalPlannerParams params = test::plannerParams();
+  params.tracking.enabled = true;
+  auto lp = makeLocalPlanner(params);
+  // No state yet: Waiting, the hold target.
+  PointCloud cloud;
+  cloud.stamp = 1.0;
+  lp.onCloud(cloud);
+  EXPECT_FALSE(lp.tracking());
+  EXPECT_EQ(lp.command(1.0).velocity, lp.result().target.velocity);
+  // Walled in: every primitive collides, the yaw primitive turns on the spot.
+  SyntheticScene box = tunnel(1.2);
+  box.boxes.push_back({Vec3(0.8, -1.0, 0.0), Vec3(1.2, 1.0, 3.0)});
+  box.boxes.push_back({Vec3(-1.2, -1.0, 0.0), Vec3(-0.8, 1.0, 3.0)});
+  const State s = stateAt(2.0, 0.0, 0.0, 0.0, 0.0);
+  ASSERT_EQ(lp.onState(s), StatePushResult::Accepted);
+  const PlanResult& r = lp.onCloud(scanFrom(box, s));
+  ASSERT_EQ(r.status, PlannerStatus::Stuck) << r.reason;
+  EXPECT_FALSE(lp.tracking());
+  EXPECT_EQ(lp.command(2.05).yaw, r.target.yaw);
+}
+
+TEST(LocalPlanner, ClearancePlanesPutTheSensedFloorAndCeilingIntoTheCloudWhenFlying) {
+  for (const bool enabled : {false, true}) {
+    for (const MobilityMode mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
+      LocalPlannerParams params = test::plannerParams();
+      params.clearance_planes.enabled = enabled;
+      params.clearance_planes.half_size_m = 0.5;
+      params.clearance_planes.spacing_m = 0.25;
+      auto lp = makeLocalPlanner(params);
+      lp.setMobilityMode(mode);
+      lp.setClearance(Clearance{0.4, 0.7});
+      State s = stateAt(1.0, 3.0, 1.0, 0.0, 0.0);
+      s.position.z() = 1.2;
+      ASSERT_EQ(lp.onState(s), StatePushResult::Accepted);
+      PointCloud far;
+      far.stamp = 1.0;
+      far.points.push_back(Point{5.0F, 0.0F, 0.0F});
+      lp.onCloud(far);
+      int below = 0;
+      int above = 0;
+      for (const Vec3f& p : lp.processedCloud().points) {
+        if (std::abs(p.x() - 3.0F) <= 0.51F && std::abs(p.y() - 1.0F) <= 0.51F) {
+          below += std::abs(p.z() - 0.8F) < 1e-4F ? 1 : 0;
+          above += std::abs(p.z() - 1.9F) < 1e-4F ? 1 : 0;
+        }
+      }
+      const int expected = enabled && mode == MobilityMode::Aerial ? 25 : 0;  // 5 x 5 each
+      EXPECT_EQ(below, expected) << enabled << " " << toString(mode);
+      EXPECT_EQ(above, expected) << enabled << " " << toString(mode);
+    }
+  }
+  LocalPlannerParams bad = test::plannerParams();
+  bad.clearance_planes.spacing_m = 0.0;
+  EXPECT_THROW(makeLocalPlanner(bad), ConfigError);
+}
+
 }  // namespace
 }  // namespace burrow

@@ -119,6 +119,47 @@ TEST(MotionPrimitivePlanner, AllBlockedIsStuckWithTheYawPrimitive) {
   }
 }
 
+TEST(MotionPrimitivePlanner, GoalPrimitiveReachesAGoalInsideASpaceSmallerThanTheHorizon) {
+  // A 2.6 m box around the vehicle (a shaft), flying: every 2 m primitive meets a wall, but the
+  // point goal 1.2 m ahead is in the open.
+  std::vector<Vec3f> walls;
+  for (double u = -1.3; u <= 1.3; u += 0.05) {
+    for (double z = 0.0; z <= 3.0; z += 0.1) {
+      walls.emplace_back(1.3, u, z);
+      walls.emplace_back(-1.3, u, z);
+      walls.emplace_back(u, 1.3, z);
+      walls.emplace_back(u, -1.3, z);
+    }
+  }
+  State s = stateAt(0.0, 0.0, 0.0, 0.0);
+  s.position.z() = 1.5;
+  const Goal goal = Goal::inOdometry(Vec3(0.6, 0.0, 1.7));
+  auto thesis = planOn(walls, s, MobilityMode::Aerial, goal);
+  EXPECT_EQ(thesis.status, PlannerStatus::Stuck);
+  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
+  p.goal_primitive = true;
+  auto r = planOn(walls, s, MobilityMode::Aerial, goal, p);
+  ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+  const Primitive& prim = r.primitives.primitives.at(*r.selected);
+  EXPECT_EQ(*r.selected + 1, r.primitives.primitives.size());  // appended after the fan
+  EXPECT_EQ(r.evaluations.size(), r.primitives.primitives.size());
+  EXPECT_EQ(r.primitives.samples.size(),
+            r.primitives.primitives.size() * r.primitives.samples_per_primitive);
+  EXPECT_NEAR((prim.endpoint - goal.position).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(prim.trajectory.velocity(prim.trajectory.duration).norm(), 0.0,
+              1e-9);  // at rest there
+  EXPECT_GT(r.evaluations[*r.selected].min_distance_m, p.cost.collision_buffer_m);
+  // A goal beyond the horizon, or one behind a wall, is left to the fan (Stuck).
+  EXPECT_EQ(planOn(walls, s, MobilityMode::Aerial, Goal::inOdometry(Vec3(5.0, 0.0, 1.5)), p).status,
+            PlannerStatus::Stuck);
+  EXPECT_EQ(
+      planOn(walls, s, MobilityMode::Aerial, Goal::inOdometry(Vec3(1.25, 0.0, 1.5)), p).status,
+      PlannerStatus::Stuck);
+  // Wall following (a body-frame goal) never uses it.
+  EXPECT_EQ(planOn(walls, s, MobilityMode::Aerial, Goal::wallFollowing(), p).status,
+            PlannerStatus::Stuck);
+}
+
 TEST(MotionPrimitivePlanner, AerialModeClimbsOverALowBarrier) {
   // A 1 m wide corridor (walls at y = +-0.5) with a barrier ahead whose top is 0.2 m below the body.
   std::vector<Vec3f> pts;
@@ -211,39 +252,6 @@ namespace {
 
 using test::stateAt;
 
-PlanResult planTracking(const State& s, MobilityMode mode, const Goal& goal, double speed) {
-  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
-  p.target.track = true;
-  p.target.track_speed_mps = speed;
-  return planOn({}, s, mode, goal, p);
-}
-
-TEST(MotionPrimitivePlanner, TrackingCommandsTheSelectedPrimitivesTangent) {
-  const State s = stateAt(0.0, 0.0, 0.0, 0.0, 1.0);
-  const Goal left = Goal::inOdometry(Vec3(2.0, 5.0, 0.2));
-  for (const double speed : {0.0, 1.5}) {
-    for (const MobilityMode mode : {MobilityMode::Ground, MobilityMode::Aerial}) {
-      const PlanResult r = planTracking(s, mode, left, speed);
-      ASSERT_EQ(r.status, PlannerStatus::Running);
-      ASSERT_TRUE(r.selected.has_value());
-      const Primitive& prim = r.primitives.primitives[*r.selected];
-      EXPECT_EQ(r.target.xy_control, ControlMode::Velocity);
-      EXPECT_EQ(r.target.xy_frame, Frame::Odometry);
-      Vec3 tangent = prim.trajectory.velocity(0.05);
-      if (mode == MobilityMode::Ground) {
-        tangent.z() = 0.0;
-      }
-      // Along the primitive's tangent, at the requested speed (or the primitive's own).
-      EXPECT_NEAR(r.target.velocity.normalized().dot(tangent.normalized()), 1.0, 1e-9);
-      EXPECT_NEAR(r.target.velocity.norm(), speed > 0.0 ? speed : tangent.norm(), 1e-9);
-      if (mode == MobilityMode::Ground) {
-        // Turning left towards the goal: the tangent's turn rate, positive.
-        EXPECT_GT(r.target.yaw_rate, 0.0);
-      }
-    }
-  }
-}
-
 // Planning on an empty world with a visited trail and clearance readings.
 PlanResult planWithTrail(const MotionPrimitivePlannerParams& params, const State& s,
                          MobilityMode mode, const std::vector<Vec3f>* trail,
@@ -327,15 +335,6 @@ TEST(MotionPrimitivePlanner, VerticalEscapeClimbsOrDescendsWhenOnlyTheWayBackIsO
                   .selected);
   params.vertical_escape.speed_mps = 0.0;
   EXPECT_THROW(MotionPrimitivePlanner{params}, ConfigError);
-}
-
-TEST(MotionPrimitivePlanner, TrackingParametersAreValidated) {
-  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
-  p.target.track_time_s = 0.0;
-  EXPECT_THROW(MotionPrimitivePlanner{p}, ConfigError);
-  p = MotionPrimitivePlannerParams::defaults();
-  p.target.track_speed_mps = std::nan("");
-  EXPECT_THROW(MotionPrimitivePlanner{p}, ConfigError);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "burrow/core/state_history.hpp"
 #include "burrow/planning/kd_tree.hpp"
 #include "burrow/planning/planner.hpp"
+#include "burrow/planning/trajectory_tracker.hpp"
 
 namespace burrow {
 
@@ -29,6 +30,18 @@ struct VisitedTrailParams {
   double spacing_m{0.25};  ///< distance between trail points [m]
   double length_m{40.0};   ///< trail kept behind the vehicle [m]
   double radius_m{1.0};    ///< an endpoint this close to the trail revisits it [m]
+  void validate() const;
+};
+
+/// Flying, the surfaces the clearance sensors report below and above the body as obstacle
+/// points: a square of points at the bottom (top) clearance under (over) the vehicle, added to
+/// each cycle's cloud. The LIDAR's +-15 degree rings never see the floor or the ceiling near
+/// the vehicle, so without them a primitive sinking towards a block right below the body is
+/// checked against nothing (thesis §7: the clearances plan the motion when flying).
+struct ClearancePlaneParams {
+  bool enabled{false};
+  double half_size_m{1.0};  ///< half the side of the square, centred under the body [m]
+  double spacing_m{0.2};    ///< between points [m]
   void validate() const;
 };
 
@@ -51,6 +64,10 @@ struct LocalPlannerParams {
   /// matters. 0 (the default): the thesis's instantaneous cloud only.
   double blind_zone_memory_m{0.0};
   VisitedTrailParams visited_trail{};
+  /// Between cycles, follow the selected primitive (command()) instead of holding the cycle's
+  /// target (docs/architecture.md, "Trajectory tracking"). Off by default (the thesis).
+  TrackingParams tracking{};
+  ClearancePlaneParams clearance_planes{};
   void validate() const;
 };
 
@@ -79,6 +96,15 @@ class LocalPlanner {
   const PlanResult& onCloud(const PointCloud& raw);
 
   [[nodiscard]] const PlanResult& result() const { return result_; }
+
+  /// The Position Target to send the controller at `stamp` [s] (the thesis's timed publisher;
+  /// call it at the controller's rate). With tracking enabled and a regular primitive selected
+  /// by the last cycle: that primitive sampled at the time elapsed since it was planned, with
+  /// the latest state (trackTrajectory()). Otherwise result().target, the cycle's own target
+  /// (waiting, stuck, the yaw primitive, a vertical escape, the baselines).
+  [[nodiscard]] PositionTarget command(double stamp) const;
+  /// True when command() tracks the last cycle's primitive rather than returning its target.
+  [[nodiscard]] bool tracking() const;
   [[nodiscard]] const ProcessedCloud& processedCloud() const { return processed_; }
   [[nodiscard]] const PointKdTree& obstacles() const { return tree_; }
   [[nodiscard]] const Goal& goal() const { return goal_; }
@@ -93,6 +119,8 @@ class LocalPlanner {
   void rememberBlindZone(const State& at_stamp);
   // Dead-reckons the trail with the state at the cloud's stamp and fills trail_planning_.
   void updateVisitedTrail(const State& at_stamp);
+  // Clearance planes (LocalPlannerParams::clearance_planes) on processed_.
+  void addClearancePlanes(const State& at_stamp);
 
   LocalPlannerParams params_;
   std::unique_ptr<Planner> planner_;
@@ -109,6 +137,7 @@ class LocalPlanner {
   double trail_length_{0.0};             // along trail_ [m]
   std::vector<Vec3f> trail_planning_;    // the trail in the planning frame of the last cycle
   PlanResult result_;
+  State plan_start_{};  // state the last cycle's primitives start from
   Goal goal_{Goal::wallFollowing()};
   MobilityMode mode_{MobilityMode::Ground};
   Clearance clearance_{};

@@ -14,6 +14,7 @@
 /// in collision the status is Stuck and the yaw primitive is commanded.
 
 #include <cstdint>
+#include <optional>
 
 #include "burrow/planning/planner.hpp"
 
@@ -44,19 +45,6 @@ struct TargetParams {
   /// keeps the vehicle closer to the path that was collision checked. <= 0 commands the endpoint
   /// (the thesis: the simulator divides the endpoint offset by the planning horizon).
   double position_lookahead_s{0.0};
-  /// Primitive tracking instead of the thesis's endpoint command: the target is velocity control
-  /// along the selected primitive's tangent at track_time_s (and, rolling, the primitive's turn
-  /// rate there), so the vehicle follows the curve that was collision checked for the next
-  /// planning period rather than the chord to the endpoint, which cuts inside curves (past door
-  /// frames). Applies in both planning frames; the yaw primitive (Stuck) is unchanged.
-  bool track{false};
-  /// Time along the primitive whose tangent is commanded [s] (> 0; about half a planner period,
-  /// the middle of the stretch flown before the next cycle replans).
-  double track_time_s{0.05};
-  /// Speed along the tracked path [m/s]: > 0 traverses the checked path at this speed (the
-  /// collision check is geometric, so the path stays valid at any speed); <= 0 keeps the
-  /// primitive's own speed profile (nominal speed_mps on average).
-  double track_speed_mps{0.0};
   /// Collision check of the commanded straight line [m]: > 0 also checks this far along the
   /// line the controller actually flies first (to the commanded position, or along the
   /// commanded velocity), every 0.1 m, and a primitive's d_c is the minimum over both. The
@@ -86,6 +74,12 @@ struct MotionPrimitivePlannerParams {
   CostParams cost{};
   TargetParams target{};
   VerticalEscapeParams vertical_escape{};
+  /// Goal primitive: with a goal in the odometry frame closer than the horizon and every
+  /// primitive in collision, also try the quintic that comes to rest at the goal itself (and
+  /// take it when it is out of collision). The fan's endpoints all lie on the horizon sphere, so
+  /// inside a space smaller than the horizon (a shaft 2.5 m across) every one of them meets a
+  /// wall even when the goal is in plain sight. False (the default): the thesis.
+  bool goal_primitive{false};
   /// Default aerial rows {0, +15 deg, -15 deg} and ground non-holonomic limits.
   static MotionPrimitivePlannerParams defaults();
   void validate() const;
@@ -107,8 +101,11 @@ class MotionPrimitivePlanner final : public Planner {
   // Unit direction of the straight line the target makes the controller fly first (zero if none).
   [[nodiscard]] Vec3 commandDirection(const Primitive& prim, const PrimitiveStart& start,
                                       bool ground, bool body) const;
-  // Overwrites the control fields of `t` with the tracking command for `prim` (TargetParams).
-  void trackPrimitive(const Primitive& prim, bool ground, PositionTarget& t) const;
+  // The goal primitive (MotionPrimitivePlannerParams::goal_primitive) appended to `out` with its
+  // samples and evaluation when it is feasible and out of collision; its index, else nullopt.
+  std::optional<std::uint32_t> appendGoalPrimitive(const PrimitiveStart& start, const Vec3& goal,
+                                                   bool ground, const PointKdTree* tree,
+                                                   PlanResult& out) const;
 
   MotionPrimitivePlannerParams params_;
   PrimitiveGenerator ground_;
