@@ -591,10 +591,12 @@ void HybridMission::replan(const State& odom, const Clearance& clearance, double
     }
     if (std::abs(z_target - wp->position.z()) > 1e-9) {
       // Straight up or down only as far as the column around the vehicle is free (the shaft may
-      // start a little ahead, under the tunnel's ceiling).
+      // start a little ahead, under the tunnel's ceiling). The column is the A* clearance plus a
+      // cell wide, as the margin below: the body (0.25 m) reaches past the 0.2 m clearance, and
+      // with only the clearance a climb 0.16 m inside a shaft's rim met the rim.
       const double margin = setup_.astar.clearance_m + res;
       const Index3 c0 = grid_.cellOf(odom.position);
-      const int r = static_cast<int>(std::ceil(setup_.astar.clearance_m / res));
+      const int r = static_cast<int>(std::ceil(margin / res));
       const int dir = z_target > odom.position.z() ? 1 : -1;
       const int steps = static_cast<int>(std::ceil(std::abs(z_target - odom.position.z()) / res));
       for (int k = 1; k <= steps + r; ++k) {

@@ -270,10 +270,11 @@ struct EnvironmentRun::Impl {
         break;
     }
     const Transform3 T_world_odom = odometry.odomFromWorld().inverse();
+    planner_drives = !cmd || cmd->use_planner;
     if (cmd && !cmd->use_planner) {
       target = toWorld(cmd->direct, T_world_odom, odometry.yawOffset());
     } else {
-      target = toWorld(plan.target, T_world_odom, odometry.yawOffset());
+      target = toWorld(planner->command(truth.stamp), T_world_odom, odometry.yawOffset());
     }
     target.mobility_mode = cmd ? cmd->mode : vehicle.mode();
     if (mission) {
@@ -364,6 +365,12 @@ struct EnvironmentRun::Impl {
     feedOdometry();
     if (step_index % steps_per_scan == 0) {
       planCycle();
+    } else if (planner_drives && planner->tracking()) {
+      // Between cycles the planner follows its primitive at the simulator's rate.
+      const MobilityMode mode = target.mobility_mode;
+      target = toWorld(planner->command(vehicle.state().stamp), odometry.odomFromWorld().inverse(),
+                       odometry.yawOffset());
+      target.mobility_mode = mode;
     }
     const Vec3 p_before = vehicle.state().position;
     sim::VehicleInputs inputs;
@@ -438,6 +445,7 @@ struct EnvironmentRun::Impl {
   std::optional<double> top_clearance;
   std::optional<double> bottom_clearance;
   PositionTarget target;
+  bool planner_drives{true};  // the last cycle's target came from the planner, not the mission
   std::optional<double> stuck_since;
   std::string stuck_reason;
   std::optional<State> last_odom;
