@@ -3,7 +3,9 @@
 //
 // One planning cycle per cloud: the cloud is planned with the state at its stamp, and the
 // setpoint, status, processed cloud, markers and velocity command are published at the rate of
-// the clouds. A malformed or stale message is logged, answered with a Waiting status, and skipped.
+// the clouds. With local_planner.tracking enabled a timer (~tracking_rate_hz) also publishes the
+// selected primitive sampled at the current time between clouds (the thesis's timed publisher).
+// A malformed or stale message is logged, answered with a Waiting status, and skipped.
 
 #include <ros/ros.h>
 #include <std_msgs/String.h>
@@ -12,6 +14,7 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "burrow/core/error.hpp"
 #include "burrow/planning/local_planner.hpp"
@@ -58,6 +61,16 @@ class LocalPlannerNode {
     top_sub_ = nh.subscribe<sensor_msgs::Range>(
         "clearance/top", 10, [this](const sensor_msgs::Range::ConstPtr& m) { onRange(*m, true); });
     mode_sub_ = nh.subscribe("mobility_mode", 10, &LocalPlannerNode::onMode, this);
+    if (config_.local_planner.tracking.enabled) {
+      double rate_hz = 50.0;
+      pnh.param("tracking_rate_hz", rate_hz, rate_hz);
+      if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {
+        throw burrow::ConfigError("~tracking_rate_hz must be in (0, 1000] (got " +
+                                  std::to_string(rate_hz) + ")");
+      }
+      tracking_timer_ = nh.createTimer(ros::Duration(1.0 / rate_hz),
+                                       [this](const ros::TimerEvent&) { onTrackingTimer(); });
+    }
     ROS_INFO(
         "local_planner_node: planner %s, planning frame %s, clouds older than %.2f s are skipped",
         config_.planner.kind.c_str(), planning_frame_id_.c_str(), max_cloud_age_s_);
@@ -152,17 +165,7 @@ class LocalPlannerNode {
     status.planning_time_s = elapsed;
 
     if (plan.status != burrow::PlannerStatus::Waiting) {
-      burrow_msgs::PositionTarget target;
-      toMessage(plan.target, frames_, target);
-      target.header.stamp = msg->header.stamp;
-      target_pub_.publish(target);
-      if (latest_) {
-        geometry_msgs::TwistStamped twist;
-        burrow_ros::toTwist(plan.target, *latest_, twist_horizon_s_, twist_max_speed_mps_, frames_,
-                            twist);
-        twist.header.stamp = msg->header.stamp;
-        twist_pub_.publish(twist);
-      }
+      publishCommand(planner_->command(stamp), msg->header.stamp);
     }
     if (marker_pub_.getNumSubscribers() > 0) {
       burrow_ros::toMarkers(plan, stamp, planning_frame_id_, markers_);
@@ -175,6 +178,28 @@ class LocalPlannerNode {
     }
     // Last: the status acknowledges the cloud (the simulator node steps in lockstep on it).
     status_pub_.publish(status);
+  }
+
+  void publishCommand(const burrow::PositionTarget& command, const ros::Time& stamp) {
+    burrow_msgs::PositionTarget target;
+    toMessage(command, frames_, target);
+    target.header.stamp = stamp;
+    target_pub_.publish(target);
+    if (latest_) {
+      geometry_msgs::TwistStamped twist;
+      burrow_ros::toTwist(command, *latest_, twist_horizon_s_, twist_max_speed_mps_, frames_,
+                          twist);
+      twist.header.stamp = stamp;
+      twist_pub_.publish(twist);
+    }
+  }
+
+  void onTrackingTimer() {
+    if (!planner_->tracking()) {
+      return;
+    }
+    const ros::Time now = ros::Time::now();
+    publishCommand(planner_->command(now.toSec()), now);
   }
 
   burrow_ros::FrameNames frames_;
@@ -192,6 +217,7 @@ class LocalPlannerNode {
 
   ros::Publisher target_pub_, status_pub_, cloud_pub_, marker_pub_, twist_pub_;
   ros::Subscriber cloud_sub_, odom_sub_, goal_sub_, bottom_sub_, top_sub_, mode_sub_;
+  ros::Timer tracking_timer_;
   tf2_ros::TransformBroadcaster tf_;
 };
 
