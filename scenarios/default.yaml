@@ -32,6 +32,14 @@ defaults:
       # from velocity and yaw, no position needed) and take the way not yet travelled whenever
       # one is out of collision (docs/architecture.md, "Visited trail").
       visited_trail: {enabled: true, radius_m: 1.0}
+      # Follow the selected primitive between planning cycles (100 Hz here) instead of holding
+      # its endpoint as a position target: the appendix's controllers fly the straight chord to
+      # it at the 1.5 m/s clamp, which cuts up to a third of a metre inside a bend of the curve
+      # that was collision checked (docs/architecture.md, "Trajectory tracking").
+      tracking: {enabled: true}
+      # Flying, the floor and ceiling the clearance sensors report as points under and over the
+      # body: the LIDAR's +-15 deg rings never see them near the vehicle.
+      clearance_planes: {enabled: true, half_size_m: 0.5, spacing_m: 0.1}
     planner:
       kind: motion_primitives # MotionPrimitivePlannerParams::defaults(), except:
       motion_primitives:
@@ -42,6 +50,9 @@ defaults:
         # Flying, when only the way back is open and the clearance sensor sees more than 2 m
         # of open space above (or below), climb (descend) on the spot: the foot of a shaft.
         vertical_escape: {min_clearance_m: 2.0}
+        # A point goal closer than the 2 m horizon with every primitive in collision (inside the
+        # 2.5 m shaft): try the primitive that comes to rest at the goal itself.
+        goal_primitive: true
 include: [robustness.yaml, hybrid.yaml]  # appended after the environments below
 environments:
   - {name: corridor_0.8}
