@@ -46,7 +46,9 @@ defaults:
         # Prefer primitives within 50 deg of the goal while any of them is out of collision:
         # under the thesis's rule (cone = 180 deg) a free primitive pointing sideways or back
         # always beats a near-collision one through a doorway (docs/architecture.md).
-        cost: {preferred_goal_angle_deg: 50}
+        cost: {preferred_goal_angle_deg: 50, escape_inside_buffer: true}
+        # escape_inside_buffer: started closer to a door frame than the 0.3 m buffer, take a
+        # primitive that never comes closer instead of yawing on the spot (docs/architecture.md).
         # Flying, when only the way back is open and the clearance sensor sees more than 2 m
         # of open space above (or below), climb (descend) on the spot: the foot of a shaft.
         vertical_escape: {min_clearance_m: 2.0}

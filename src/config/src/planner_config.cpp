@@ -130,11 +130,13 @@ void readPlannerConfig(const YamlNode& n, PlannerConfig& c) {
       readPrimitiveParams(*a, c.motion_primitives.aerial);
     }
     if (auto cost = mp->optionalChild("cost")) {
-      cost->rejectUnknownKeys({"collision_buffer_m", "near_collision_buffer_m", "goal_weight", "preferred_goal_angle_deg"});
+      cost->rejectUnknownKeys({"collision_buffer_m", "near_collision_buffer_m", "goal_weight",
+                               "preferred_goal_angle_deg", "escape_inside_buffer"});
       cost->readDegrees("preferred_goal_angle_deg", c.motion_primitives.cost.preferred_goal_angle_rad);
       cost->read("collision_buffer_m", c.motion_primitives.cost.collision_buffer_m);
       cost->read("near_collision_buffer_m", c.motion_primitives.cost.near_collision_buffer_m);
       cost->read("goal_weight", c.motion_primitives.cost.goal_weight);
+      cost->read("escape_inside_buffer", c.motion_primitives.cost.escape_inside_buffer);
     }
     if (auto t = mp->optionalChild("target")) {
       t->rejectUnknownKeys({"control", "lookahead_s", "position_lookahead_s", "check_command_m"});

@@ -27,7 +27,8 @@ local_planner:
 planner:
   kind: motion_primitives
   motion_primitives:
-    cost: {collision_buffer_m: 0.35, near_collision_buffer_m: 0.7, goal_weight: 1.0}
+    cost: {collision_buffer_m: 0.35, near_collision_buffer_m: 0.7, goal_weight: 1.0,
+           escape_inside_buffer: true}
     target: {control: velocity, lookahead_s: 0.4, position_lookahead_s: 0.8}
     ground:
       horizon_m: 2.5
@@ -51,6 +52,7 @@ TEST(PlannerConfig, ReadsEveryLevel) {
   EXPECT_TRUE(c.local_planner.cloud.dust.enabled);
   EXPECT_DOUBLE_EQ(c.local_planner.history.max_gap_s, 0.3);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.cost.collision_buffer_m, 0.35);
+  EXPECT_TRUE(c.planner.motion_primitives.cost.escape_inside_buffer);
   EXPECT_EQ(c.planner.motion_primitives.target.odometry_control, ControlMode::Velocity);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.target.position_lookahead_s, 0.8);
   EXPECT_DOUBLE_EQ(c.planner.motion_primitives.ground.horizon_m, 2.5);

@@ -14,6 +14,11 @@
 namespace burrow {
 namespace {
 
+// CostParams::escape_inside_buffer: the clearance threshold is the start's clearance less this
+// (range noise between samples and the start) [m], and never below the floor [m].
+constexpr float kEscapeTolerance = 0.005F;
+constexpr float kMinEscapeClearance = 0.05F;
+
 using detail::require;
 
 double angleBetween(const Vec3& a, const Vec3& b) {
@@ -217,8 +222,20 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const std::uint32_t n_samples = out.primitives.samples_per_primitive;
   out.evaluations.resize(prims.size());
   const float cap = static_cast<float>(cp.near_collision_buffer_m) * 1.0001F;
-  const float col = static_cast<float>(cp.collision_buffer_m);
+  float col = static_cast<float>(cp.collision_buffer_m);
   const PointKdTree* tree = input.obstacles;
+  // Started inside the collision buffer (a door frame or the inner wall of a bend closer than the
+  // buffer): every primitive would collide at its first samples. With escape_inside_buffer the
+  // collision threshold becomes the current clearance, so only primitives that never come closer
+  // than the vehicle already is are in collision, and the rest lead it out.
+  CostParams cp_cycle = cp;
+  if (cp.escape_inside_buffer && tree != nullptr && !tree->empty()) {
+    const NearestResult r0 = tree->nearest(start.position.cast<float>(), col);
+    if (r0.found && r0.distance < col) {
+      col = std::max(kMinEscapeClearance, r0.distance - kEscapeTolerance);
+      cp_cycle.collision_buffer_m = col;
+    }
+  }
 
   const bool body = input.frame != Frame::Odometry;
   constexpr double kLineSpacing = 0.1;
@@ -264,8 +281,8 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     }
     const double d_c = std::min<double>(d, cp.near_collision_buffer_m + 1e-6);
     const double a_g = angleBetween(prim.endpoint - start.position, to_goal);
-    PrimitiveEvaluation e = cost(d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c,
-                                 a_g, cp);
+    PrimitiveEvaluation e =
+        cost(d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c, a_g, cp_cycle);
     e.min_distance_m = d_c;
     if (!prim.feasible) {
       e.classification = PrimitiveClass::Infeasible;

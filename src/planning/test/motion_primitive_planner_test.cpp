@@ -160,6 +160,48 @@ TEST(MotionPrimitivePlanner, GoalPrimitiveReachesAGoalInsideASpaceSmallerThanThe
             PlannerStatus::Stuck);
 }
 
+TEST(MotionPrimitivePlanner, EscapeInsideTheBufferTakesAPrimitiveThatNeverComesCloser) {
+  // A wall along x, 0.25 m to the left of the body origin: inside the 0.3 m collision buffer.
+  std::vector<Vec3f> wall;
+  for (double x = -3.0; x <= 3.0; x += 0.05) {
+    for (double z = 0.0; z <= 1.0; z += 0.1) {
+      wall.emplace_back(x, 0.25, z);
+    }
+  }
+  const State s = stateAt(0.0, 0.0, 0.0, 0.0, 0.5);
+  const PlanResult thesis = planOn(wall, s, MobilityMode::Ground);
+  EXPECT_EQ(thesis.status, PlannerStatus::Stuck);
+  MotionPrimitivePlannerParams p = MotionPrimitivePlannerParams::defaults();
+  p.cost.escape_inside_buffer = true;
+  const PlanResult r = planOn(wall, s, MobilityMode::Ground, Goal::wallFollowing(), p);
+  ASSERT_EQ(r.status, PlannerStatus::Running) << r.reason;
+  const Primitive& prim = r.primitives.primitives.at(*r.selected);
+  EXPECT_LE(prim.endpoint.y(), 1e-6);  // along the wall or away from it, never into it
+  EXPECT_GE(r.evaluations[*r.selected].min_distance_m, 0.25 - 0.01);
+  // Every primitive that comes closer than the start is still in collision.
+  std::size_t into_wall = 0;
+  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
+    const auto& e = r.evaluations[i];
+    if (e.classification == PrimitiveClass::Free ||
+        e.classification == PrimitiveClass::NearCollision) {
+      EXPECT_GE(e.min_distance_m, 0.25 - 0.01) << i;
+    }
+    const Primitive& q = r.primitives.primitives[i];
+    if (q.kind == PrimitiveKind::Regular && q.endpoint.y() > 0.3) {
+      ++into_wall;
+      EXPECT_EQ(e.classification == PrimitiveClass::Collision ||
+                    e.classification == PrimitiveClass::Infeasible,
+                true)
+          << i;
+    }
+  }
+  EXPECT_GT(into_wall, 0U);
+  // Outside the buffer nothing changes: the same scene 0.4 m from the wall plans as the thesis.
+  const State clear = stateAt(0.0, 0.0, -0.15, 0.0, 0.5);
+  EXPECT_EQ(planOn(wall, clear, MobilityMode::Ground, Goal::wallFollowing(), p).selected,
+            planOn(wall, clear, MobilityMode::Ground).selected);
+}
+
 TEST(MotionPrimitivePlanner, AerialModeClimbsOverALowBarrier) {
   // A 1 m wide corridor (walls at y = +-0.5) with a barrier ahead whose top is 0.2 m below the body.
   std::vector<Vec3f> pts;

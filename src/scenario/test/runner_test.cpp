@@ -237,7 +237,8 @@ TEST(Runner, HybridWithTooLittleHeadroomToTakeOffIsStuck) {
 
 /// A hybrid environment with the default suite's settings (scenarios/default.yaml): a 6 m
 /// planner-relevant range, blind-zone memory, the visited trail, primitive tracking, clearance
-/// planes, a 50 deg selection cone, the vertical escape, the goal primitive, the full VLP-16.
+/// planes, a 50 deg selection cone, the escape from inside the collision buffer, the vertical
+/// escape, the goal primitive, the full VLP-16.
 ScenarioEnvironment suiteStyle(const std::string& name, GeneratorParams generator) {
   ScenarioEnvironment e;
   e.name = name;
@@ -258,6 +259,7 @@ ScenarioEnvironment suiteStyle(const std::string& name, GeneratorParams generato
   e.planner.planner.motion_primitives.cost.preferred_goal_angle_rad = 50.0 * 3.14159265 / 180.0;
   e.planner.planner.motion_primitives.vertical_escape.min_clearance_m = 2.0;
   e.planner.planner.motion_primitives.goal_primitive = true;
+  e.planner.planner.motion_primitives.cost.escape_inside_buffer = true;
   return e;
 }
 
@@ -409,6 +411,29 @@ TEST(Runner, TrackingKeepsTheVehicleOnTheCollisionCheckedCurve) {
   ASSERT_EQ(tracked.status, Status::Successful) << tracked.reason;
   ASSERT_EQ(chord.status, Status::Successful) << chord.reason;
   EXPECT_GT(tracked.min_clearance_m, chord.min_clearance_m + 0.1);
+}
+
+TEST(Runner, FlyingMazeLeavesTheCollisionBufferInsteadOfTurningBack) {
+  // The suite's sensor_noise/aerial run (seed 1): at the obstacle station at x = 16 m the vehicle
+  // ended within 0.3 m of the frame, every primitive collided at its first samples and the yaw
+  // recovery turned it round; the maze was run again from the start until the timeout. Taking a
+  // primitive that never comes closer than the vehicle already is carries it through.
+  const auto sensorNoise = [](bool escape) {
+    return [escape](ScenarioEnvironment& e) {
+      e.name = "sensor_noise";
+      e.timeout_s = 120.0;
+      e.lidar.range_noise_std_m = 0.03;
+      e.odometry.position_noise_std_m = 0.02;
+      e.odometry.yaw_noise_std_rad = 0.5 * 3.14159265358979 / 180.0;
+      e.odometry.velocity_noise_std_mps = 0.05;
+      e.odometry.drift_mps = 0.02;
+      e.planner.planner.motion_primitives.cost.escape_inside_buffer = escape;
+    };
+  };
+  const RunResult escape = suiteRun("sinusoid_maze", RunMode::Aerial, 1, sensorNoise(true));
+  EXPECT_EQ(escape.status, Status::Successful) << escape.reason;
+  const RunResult thesis = suiteRun("sinusoid_maze", RunMode::Aerial, 1, sensorNoise(false));
+  EXPECT_EQ(thesis.status, Status::Timeout) << thesis.reason;
 }
 
 TEST(Status, NamesRoundTrip) {

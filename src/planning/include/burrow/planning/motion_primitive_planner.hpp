@@ -30,6 +30,12 @@ struct CostParams {
   /// which any free primitive, even one pointing backwards, beats a near-collision one straight
   /// ahead; a narrower cone lets the vehicle take a doorway it fits through.
   double preferred_goal_angle_rad{3.141592653589793};
+  /// When the start itself lies within the collision buffer of a point (the vehicle ended up
+  /// closer to a door frame or the inner wall of a bend than the buffer), every primitive collides
+  /// at its first samples and the thesis's planner can only yaw on the spot. True: for that cycle
+  /// the collision threshold is the start's clearance, so primitives that never come closer than
+  /// the vehicle already is are near-collision and one of them leads it out. False: the thesis.
+  bool escape_inside_buffer{false};
   void validate() const;
 };
 
