@@ -21,6 +21,26 @@ constexpr float kMinEscapeClearance = 0.05F;
 
 using detail::require;
 
+/// Lowers the running minimum distance `d` [m] with the nearest point to `q` within `d`; true once
+/// `d` is within the collision buffer `col` (the primitive collides: no need to query further).
+bool lowerMinDistance(const PointKdTree& tree, const Vec3f& q, float col, float& d) {
+  if (const NearestResult r = tree.nearest(q, d); r.found) {
+    d = r.distance;
+  }
+  return d <= col;
+}
+
+/// The thesis's cost of a primitive whose samples came no closer than `d` to any point (queries
+/// bounded by `cap`, so d >= cap means nothing within the near-collision buffer), with goal angle
+/// `a_g`; min_distance_m is d capped at the near-collision buffer.
+PrimitiveEvaluation evaluateAt(float d, float cap, double a_g, const CostParams& cp) {
+  const double d_c = std::min<double>(d, cp.near_collision_buffer_m + 1e-6);
+  PrimitiveEvaluation e = MotionPrimitivePlanner::cost(
+      d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c, a_g, cp);
+  e.min_distance_m = d_c;
+  return e;
+}
+
 double angleBetween(const Vec3& a, const Vec3& b) {
   const double na = a.norm();
   const double nb = b.norm();
@@ -182,28 +202,20 @@ std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
   const auto cap = static_cast<float>(cp.near_collision_buffer_m) * 1.0001F;
   const auto col = static_cast<float>(cp.collision_buffer_m);
   const std::uint32_t n = out.primitives.samples_per_primitive;
-  float d = cap;
   const std::size_t first = out.primitives.samples.size();
   for (std::uint32_t k = 0; k < n; ++k) {
     const double t = duration * static_cast<double>(k + 1) / static_cast<double>(n);
-    const Vec3f q = prim.trajectory.position(t).cast<float>();
-    out.primitives.samples.push_back(q);
-    if (!tree->empty() && d > col) {
-      if (const NearestResult r = tree->nearest(q, d); r.found) {
-        d = r.distance;
-      }
+    out.primitives.samples.push_back(prim.trajectory.position(t).cast<float>());
+  }
+  float d = cap;
+  for (std::uint32_t k = 0; k < n && !tree->empty(); ++k) {
+    if (lowerMinDistance(*tree, out.primitives.samples[first + k], col, d)) {
+      out.primitives.samples.resize(first);
+      return std::nullopt;
     }
   }
-  if (d <= col) {
-    out.primitives.samples.resize(first);
-    return std::nullopt;
-  }
-  const double d_c = std::min<double>(d, cp.near_collision_buffer_m + 1e-6);
-  PrimitiveEvaluation e =
-      cost(d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c, 0.0, cp);
-  e.min_distance_m = d_c;
   out.primitives.primitives.push_back(prim);
-  out.evaluations.push_back(e);
+  out.evaluations.push_back(evaluateAt(d, cap, 0.0, cp));
   return static_cast<std::uint32_t>(out.primitives.primitives.size() - 1);
 }
 
@@ -226,8 +238,8 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const PointKdTree* tree = input.obstacles;
   // Started inside the collision buffer (a door frame or the inner wall of a bend closer than the
   // buffer): every primitive would collide at its first samples. With escape_inside_buffer the
-  // collision threshold becomes the current clearance, so only primitives that never come closer
-  // than the vehicle already is are in collision, and the rest lead it out.
+  // collision threshold becomes the current clearance: primitives that come closer than the
+  // vehicle already is stay in collision, the others (along the obstacle or away) are selectable.
   CostParams cp_cycle = cp;
   if (cp.escape_inside_buffer && tree != nullptr && !tree->empty()) {
     const NearestResult r0 = tree->nearest(start.position.cast<float>(), col);
@@ -257,33 +269,22 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     if (tree != nullptr && !tree->empty()) {
       const Vec3f* samples = out.primitives.samples.data() + static_cast<std::size_t>(i) * n_samples;
       for (std::uint32_t k = 0; k < n_samples; ++k) {
-        const NearestResult r = tree->nearest(samples[k], d);
-        if (r.found) {
-          d = r.distance;
-          if (d <= col) {
-            break;
-          }
+        if (lowerMinDistance(*tree, samples[k], col, d)) {
+          break;
         }
       }
       if (check_line && d > col && prim.kind == PrimitiveKind::Regular) {
         const Vec3 dir = commandDirection(prim, start, !aerial, body);
         for (std::uint32_t k = 1; k <= line_samples && dir != Vec3::Zero(); ++k) {
           const double s = std::min(static_cast<double>(k) * kLineSpacing, params_.target.check_command_m);
-          const NearestResult r = tree->nearest((start.position + s * dir).cast<float>(), d);
-          if (r.found) {
-            d = r.distance;
-            if (d <= col) {
-              break;
-            }
+          if (lowerMinDistance(*tree, (start.position + s * dir).cast<float>(), col, d)) {
+            break;
           }
         }
       }
     }
-    const double d_c = std::min<double>(d, cp.near_collision_buffer_m + 1e-6);
     const double a_g = angleBetween(prim.endpoint - start.position, to_goal);
-    PrimitiveEvaluation e =
-        cost(d > cap * 0.9999F ? std::numeric_limits<double>::infinity() : d_c, a_g, cp_cycle);
-    e.min_distance_m = d_c;
+    PrimitiveEvaluation e = evaluateAt(d, cap, a_g, cp_cycle);
     if (!prim.feasible) {
       e.classification = PrimitiveClass::Infeasible;
       e.cost = std::numeric_limits<double>::infinity();

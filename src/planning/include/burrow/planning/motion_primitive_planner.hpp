@@ -34,7 +34,8 @@ struct CostParams {
   /// closer to a door frame or the inner wall of a bend than the buffer), every primitive collides
   /// at its first samples and the thesis's planner can only yaw on the spot. True: for that cycle
   /// the collision threshold is the start's clearance, so primitives that never come closer than
-  /// the vehicle already is are near-collision and one of them leads it out. False: the thesis.
+  /// the vehicle already is (along the obstacle or away from it) are near-collision and the usual
+  /// cost picks one of them. False: the thesis.
   bool escape_inside_buffer{false};
   void validate() const;
 };
