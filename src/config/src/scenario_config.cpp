@@ -729,10 +729,12 @@ struct Loader {
       root.read("name", suite.name);
       root.read("seed", suite.seed);
       if (auto s = root.optionalChild("sim")) {
-        s->rejectUnknownKeys({"dt_s", "trajectory_sample_s", "clearance_sensor_range_m"});
+        s->rejectUnknownKeys(
+            {"dt_s", "trajectory_sample_s", "clearance_sensor_range_m", "robust_ray_casting"});
         s->read("dt_s", suite.sim.dt_s);
         s->read("trajectory_sample_s", suite.sim.trajectory_sample_s);
         s->read("clearance_sensor_range_m", suite.sim.clearance_sensor_range_m);
+        s->read("robust_ray_casting", suite.sim.robust_ray_casting);
         s->validate(suite.sim);
       }
     }

@@ -55,6 +55,31 @@ TEST(ScenarioConfig, IncludesAndDefaults) {
   ASSERT_EQ(corridor.modes.size(), 1U);
 }
 
+TEST(ScenarioConfig, SimSection) {
+  const scenario::Suite defaults = loadSuiteFile(writeTemp("plain.yaml", R"(
+environments:
+  - {name: corridor_2}
+)"));
+  EXPECT_FALSE(defaults.sim.robust_ray_casting);
+  EXPECT_DOUBLE_EQ(defaults.sim.dt_s, 0.01);
+  const scenario::Suite s = loadSuiteFile(writeTemp("sim.yaml", R"(
+sim: {dt_s: 0.02, trajectory_sample_s: 0.2, clearance_sensor_range_m: 8, robust_ray_casting: true}
+environments:
+  - {name: corridor_2}
+)"));
+  EXPECT_DOUBLE_EQ(s.sim.dt_s, 0.02);
+  EXPECT_DOUBLE_EQ(s.sim.trajectory_sample_s, 0.2);
+  EXPECT_DOUBLE_EQ(s.sim.clearance_sensor_range_m, 8.0);
+  EXPECT_TRUE(s.sim.robust_ray_casting);
+  const std::string msg = errorOf(writeTemp("bad_sim.yaml", R"(
+sim: {robust_ray_casting: maybe}
+environments:
+  - {name: corridor_2}
+)"));
+  EXPECT_NE(msg.find("bad_sim.yaml:2:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("robust_ray_casting"), std::string::npos) << msg;
+}
+
 TEST(ScenarioConfig, FullEnvironmentOptions) {
   const auto p = writeTemp("full.yaml", R"(
 environments:

@@ -63,7 +63,7 @@ struct EnvironmentRun::Impl {
         options((o.validate(), o)),
         spec(*r.spec),
         env(*r.environment),
-        world(env.mesh),
+        world(env.mesh, sim::WorldOptions{.robust_traversal = options.robust_ray_casting}),
         lidar(spec.lidar),
         vehicle(spec.vehicle.kinematics),
         odometry(odometryParams(spec, r.seed)),

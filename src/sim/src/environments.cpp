@@ -905,24 +905,19 @@ std::expected<Environment, std::string> makeBuiltinEnvironment(std::string_view 
 }
 
 std::optional<double> groundHeight(const Environment& env, const World& world, const Vec2& xy) {
-  // Walk down from just under the ceiling; faces whose normal points down are the undersides of
-  // ceiling obstacles (the ray starts inside them) and are skipped.
-  const Vec3f down(0.0F, 0.0F, -1.0F);
-  auto z = static_cast<float>(env.ceiling_height_m - 1e-3);
+  // Down from just under the ceiling to below the mesh; faces whose normal points down (the
+  // undersides of ceiling obstacles, which the ray starts inside) are passed.
+  const auto z = static_cast<float>(env.ceiling_height_m - 1e-3);
   const float z_stop = world.bounds().min().z() - 1.0F;
-  for (int guard = 0; guard < 64 && z > z_stop; ++guard) {
-    const Vec3f origin(static_cast<float>(xy.x()), static_cast<float>(xy.y()), z);
-    const auto hit = world.intersect(origin, down, z - z_stop);
-    if (!hit) {
-      return std::nullopt;
-    }
-    const float z_hit = z - hit->distance;
-    if (hit->normal.z() > 0.0F) {
-      return static_cast<double>(z_hit);
-    }
-    z = z_hit - 1e-4F;
+  if (!(z > z_stop) || !xy.allFinite()) {
+    return std::nullopt;
   }
-  return std::nullopt;
+  const Vec3f origin(static_cast<float>(xy.x()), static_cast<float>(xy.y()), z);
+  const auto hit = world.intersectFacing(origin, Vec3f(0.0F, 0.0F, -1.0F), z - z_stop);
+  if (!hit) {
+    return std::nullopt;
+  }
+  return static_cast<double>(z - hit->distance);
 }
 
 }  // namespace burrow::sim
@@ -937,22 +932,12 @@ std::optional<double> firstFacing(const World& world, const Vec3& p, double rang
   if (!(range > 0.0) || !p.allFinite()) {
     return std::nullopt;
   }
-  const Vec3f ray(0.0F, 0.0F, dir);
-  auto z = static_cast<float>(p.z());
-  const auto z_stop = static_cast<float>(p.z() + dir * range);
-  for (int guard = 0; guard < 64 && dir * (z_stop - z) > 0.0F; ++guard) {
-    const Vec3f origin(static_cast<float>(p.x()), static_cast<float>(p.y()), z);
-    const auto hit = world.intersect(origin, ray, dir * (z_stop - z));
-    if (!hit) {
-      return std::nullopt;
-    }
-    const float z_hit = z + dir * hit->distance;
-    if (hit->normal.z() * dir < 0.0F) {
-      return static_cast<double>(z_hit);
-    }
-    z = z_hit + dir * 1e-4F;
+  const Vec3f origin = p.cast<float>();
+  const auto hit = world.intersectFacing(origin, Vec3f(0.0F, 0.0F, dir), static_cast<float>(range));
+  if (!hit) {
+    return std::nullopt;
   }
-  return std::nullopt;
+  return static_cast<double>(origin.z() + dir * hit->distance);
 }
 
 }  // namespace

@@ -3,11 +3,13 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "text.hpp"
 
@@ -120,7 +122,7 @@ void initRay(RTCRayHit& rh, const Vec3f& o, const Vec3f& d, float tfar) {
 
 }  // namespace
 
-World::World(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+World::World(const TriangleMesh& mesh, WorldOptions options) : impl_(std::make_unique<Impl>()) {
   if (mesh.empty()) {
     throw std::invalid_argument("World: the mesh has no triangles");
   }
@@ -149,8 +151,11 @@ World::World(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
                                             static_cast<int>(rtcGetDeviceError(nullptr))));
   }
   impl_->scene = rtcNewScene(impl_->device);
-  // Robust traversal makes shared triangle edges watertight: no ray slips between wall quads.
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  // The context filter serves intersectFacing(); contexts without a filter skip it.
+  rtcSetSceneFlags(impl_->scene,
+                   options.robust_traversal
+                       ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
+                       : RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -191,6 +196,53 @@ float World::castRay(const Vec3f& origin, const Vec3f& unit_dir, float max_range
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInf : rh.ray.tfar;
 }
 
+namespace {
+
+using Triangles = std::vector<std::array<std::uint32_t, 3>>;
+
+Vec3f windingNormal(const std::vector<Vec3f>& vertices, const Triangles& triangles,
+                    std::uint32_t triangle) {
+  const auto& tri = triangles[triangle];
+  const Vec3f& a = vertices[tri[0]];
+  return (vertices[tri[1]] - a).cross(vertices[tri[2]] - a);
+}
+
+std::optional<RayHit> toRayHit(const std::vector<Vec3f>& vertices, const Triangles& triangles,
+                               const RTCRayHit& rh) {
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    return std::nullopt;
+  }
+  const Vec3f n = windingNormal(vertices, triangles, rh.hit.primID);
+  const float len = n.norm();
+  return RayHit{rh.ray.tfar, len > 0.0F ? Vec3f(n / len) : Vec3f::UnitZ(), rh.hit.primID};
+}
+
+/// Intersect context whose filter rejects faces the ray leaves through. Embree passes the
+/// context to the filter, so the World rides along behind it (standard-layout, first member).
+struct FacingContext {
+  RTCIntersectContext context;
+  const std::vector<Vec3f>* vertices;
+  const Triangles* triangles;
+};
+
+void rejectFacesLeft(const RTCFilterFunctionNArguments* args) {
+  const auto* self = reinterpret_cast<const FacingContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) {
+      continue;
+    }
+    const Vec3f dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                    RTCRayN_dir_z(args->ray, args->N, i));
+    const Vec3f n =
+        windingNormal(*self->vertices, *self->triangles, RTCHitN_primID(args->hit, args->N, i));
+    if (!(n.dot(dir) < 0.0F)) {
+      args->valid[i] = 0;
+    }
+  }
+}
+
+}  // namespace
+
 std::optional<RayHit> World::intersect(const Vec3f& origin, const Vec3f& unit_dir,
                                        float max_range) const {
   RTCIntersectContext context;
@@ -198,14 +250,20 @@ std::optional<RayHit> World::intersect(const Vec3f& origin, const Vec3f& unit_di
   RTCRayHit rh;
   initRay(rh, origin, unit_dir, max_range);
   rtcIntersect1(impl_->scene, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-    return std::nullopt;
-  }
-  const auto& tri = impl_->triangles[rh.hit.primID];
-  const Vec3f& a = impl_->vertices[tri[0]];
-  const Vec3f n = (impl_->vertices[tri[1]] - a).cross(impl_->vertices[tri[2]] - a);
-  const float len = n.norm();
-  return RayHit{rh.ray.tfar, len > 0.0F ? Vec3f(n / len) : Vec3f::UnitZ(), rh.hit.primID};
+  return toRayHit(impl_->vertices, impl_->triangles, rh);
+}
+
+std::optional<RayHit> World::intersectFacing(const Vec3f& origin, const Vec3f& unit_dir,
+                                             float max_range) const {
+  FacingContext facing{};
+  rtcInitIntersectContext(&facing.context);
+  facing.context.filter = rejectFacesLeft;
+  facing.vertices = &impl_->vertices;
+  facing.triangles = &impl_->triangles;
+  RTCRayHit rh;
+  initRay(rh, origin, unit_dir, max_range);
+  rtcIntersect1(impl_->scene, &facing.context, &rh);
+  return toRayHit(impl_->vertices, impl_->triangles, rh);
 }
 
 namespace {

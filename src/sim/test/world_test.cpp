@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <thread>
+#include <utility>
+
+#include "burrow/sim/environments.hpp"
 
 namespace burrow::sim {
 namespace {
@@ -100,6 +105,170 @@ TEST(WorldTest, BatchedEqualsSingle) {
   // Rays towards the far corners exceed 7 m: some misses, mostly hits.
   EXPECT_GT(misses, 0);
   EXPECT_LT(misses, static_cast<int>(dirs.size()) / 2);
+}
+
+// A box standing on the floor: its bottom face coincides with the floor, facing the other way.
+// From inside the box, straight down, both are hit at the same distance; intersectFacing must
+// report the floor (normal up) every time, whichever of the two Embree finds first.
+TEST(WorldTest, IntersectFacingPicksTheFaceTowardsTheRayAmongCoincidentFaces) {
+  TriangleMesh mesh = floorPlane(5.0, 0.0);
+  addBox(mesh, {-1.0, -1.0, 0.0}, {1.0, 1.0, 0.5});
+  const World world(mesh);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> u(-0.95F, 0.95F);
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3f o(u(rng), u(rng), 0.25F);
+    const auto hit = world.intersectFacing(o, {0.0F, 0.0F, -1.0F}, 10.0F);
+    ASSERT_TRUE(hit.has_value()) << k;
+    EXPECT_NEAR(hit->distance, 0.25F, 1e-5F);
+    EXPECT_GT(hit->normal.z(), 0.99F) << k;
+  }
+  // From above, the box's top faces the ray. Upwards from inside, the ray leaves through the
+  // top (outward normal, up): intersect() reports it, intersectFacing() does not.
+  const auto top = world.intersectFacing({0.3F, 0.2F, 2.0F}, {0.0F, 0.0F, -1.0F}, 10.0F);
+  ASSERT_TRUE(top.has_value());
+  EXPECT_NEAR(top->distance, 1.5F, 1e-5F);
+  EXPECT_FALSE(world.intersectFacing({0.3F, 0.2F, 0.25F}, {0.0F, 0.0F, 1.0F}, 10.0F).has_value());
+  EXPECT_TRUE(world.intersect({0.3F, 0.2F, 0.25F}, {0.0F, 0.0F, 1.0F}, 10.0F).has_value());
+}
+
+// VLP-16-like directions: 16 rings over +-15 deg, `steps` azimuths.
+std::vector<Vec3f> ringDirections(int steps) {
+  std::vector<Vec3f> dirs;
+  for (int a = 0; a < steps; ++a) {
+    const double azimuth = -std::numbers::pi + 2.0 * std::numbers::pi * a / steps;
+    for (int r = 0; r < 16; ++r) {
+      const double e = (-15.0 + 2.0 * r) * std::numbers::pi / 180.0;
+      dirs.emplace_back(static_cast<float>(std::cos(e) * std::cos(azimuth)),
+                        static_cast<float>(std::cos(e) * std::sin(azimuth)),
+                        static_cast<float>(std::sin(e)));
+    }
+  }
+  return dirs;
+}
+
+// A closed room of 0.5 m tiles (two triangles each), and the exit distance of a ray from it.
+struct TiledRoom {
+  Vec3 lo{-3.0, -2.0, -1.0};
+  Vec3 hi{4.0, 2.5, 2.0};
+  double tile{0.5};
+  TriangleMesh mesh;
+
+  TiledRoom() {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3;
+      const int v = (axis + 2) % 3;
+      for (const double w : {lo[axis], hi[axis]}) {
+        for (double a = lo[u]; a < hi[u] - 1e-9; a += tile) {
+          for (double b = lo[v]; b < hi[v] - 1e-9; b += tile) {
+            std::array<Vec3, 4> c;
+            const std::array<std::array<double, 2>, 4> uv{
+                {{a, b}, {a + tile, b}, {a + tile, b + tile}, {a, b + tile}}};
+            for (std::size_t i = 0; i < 4; ++i) {
+              c[i][axis] = w;
+              c[i][u] = uv[i][0];
+              c[i][v] = uv[i][1];
+            }
+            addQuad(mesh, c[0], c[1], c[2], c[3]);
+          }
+        }
+      }
+    }
+  }
+
+  [[nodiscard]] double exitDistance(const Vec3& o, const Vec3f& d) const {
+    double t = std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 3; ++axis) {
+      if (d[axis] > 0.0F) {
+        t = std::min(t, (hi[axis] - o[axis]) / d[axis]);
+      } else if (d[axis] < 0.0F) {
+        t = std::min(t, (lo[axis] - o[axis]) / d[axis]);
+      }
+    }
+    return t;
+  }
+};
+
+// Casts a VLP-16 scan from each origin; counts misses and the worst range error.
+std::pair<long, double> scanTiledRoom(const TiledRoom& room, const World& world,
+                                      const std::vector<Vec3>& origins) {
+  const std::vector<Vec3f> dirs = ringDirections(1800);
+  std::vector<float> ranges(dirs.size());
+  long misses = 0;
+  double worst = 0.0;
+  for (const Vec3& o : origins) {
+    world.castRays(o.cast<float>(), dirs, 100.0F, ranges);
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      if (std::isfinite(ranges[i])) {
+        worst = std::max(worst, std::abs(ranges[i] - room.exitDistance(o, dirs[i])));
+      } else {
+        ++misses;
+      }
+    }
+  }
+  return {misses, worst};
+}
+
+// The default (non-robust) traversal lets no ray slip between the triangles of a quad or
+// between neighbouring quads from a generic origin: in a closed tiled room every ray hits, at
+// the analytic distance.
+TEST(WorldTest, FastTraversalIsWatertightFromGenericOrigins) {
+  const TiledRoom room;
+  const World world(room.mesh);
+  std::mt19937_64 rng(11);
+  std::vector<Vec3> origins;
+  for (int k = 0; k < 20; ++k) {
+    Vec3 o;
+    for (int axis = 0; axis < 3; ++axis) {
+      o[axis] =
+          std::uniform_real_distribution<double>(room.lo[axis] + 0.2, room.hi[axis] - 0.2)(rng);
+    }
+    origins.push_back(o);
+  }
+  const auto [misses, worst] = scanTiledRoom(room, world, origins);
+  EXPECT_EQ(misses, 0);
+  EXPECT_LT(worst, 1e-4);
+}
+
+// An origin on a seam's plane, with a ray along it, meets the shared edge exactly: only the
+// robust option is watertight there (the fast mode misses a few such rays; a real LIDAR drops
+// far more returns than that).
+TEST(WorldTest, RobustTraversalIsWatertightOnSeams) {
+  const TiledRoom room;
+  const World world(room.mesh, WorldOptions{.robust_traversal = true});
+  const std::vector<Vec3> origins{{-0.5, 1.5, -0.37}, {0.0, 0.0, 0.25}, {1.5, -1.0, 1.0}};
+  const auto [misses, worst] = scanTiledRoom(room, world, origins);
+  EXPECT_EQ(misses, 0);
+  EXPECT_LT(worst, 1e-4);
+}
+
+// Robust traversal is an option; on a built-in environment the default agrees with it except
+// on a handful of grazing rays (the two miss different ones, at a few per million).
+TEST(WorldTest, FastTraversalAgreesWithRobustTraversal) {
+  const auto env = makeBuiltinEnvironment("sinusoid_maze", 1);
+  ASSERT_TRUE(env.has_value());
+  const World fast(env->mesh);
+  const World robust(env->mesh, WorldOptions{.robust_traversal = true});
+  const std::vector<Vec3f> dirs = ringDirections(1800);
+  std::vector<float> a(dirs.size());
+  std::vector<float> b(dirs.size());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> jitter(-0.005F, 0.005F);
+  long rays = 0;
+  long disagree = 0;
+  for (int k = 0; k < 10; ++k) {
+    const Vec3f o = env->start_position.cast<float>() +
+                    Vec3f(2.0F * static_cast<float>(k) + jitter(rng), jitter(rng), jitter(rng));
+    fast.castRays(o, dirs, 100.0F, a);
+    robust.castRays(o, dirs, 100.0F, b);
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      ++rays;
+      const bool same = std::isfinite(a[i]) == std::isfinite(b[i]) &&
+                        (!std::isfinite(a[i]) || std::abs(a[i] - b[i]) < 1e-3F);
+      disagree += same ? 0 : 1;
+    }
+  }
+  EXPECT_LE(disagree, rays / 100000) << disagree << " of " << rays;
 }
 
 TEST(WorldTest, DistanceToSurfaceMatchesBruteForce) {

@@ -19,6 +19,16 @@ struct RayHit {
   std::uint32_t triangle{0};     ///< index into the mesh's triangles
 };
 
+/// How World builds and traverses its BVH.
+struct WorldOptions {
+  /// Embree's robust mode (RTC_SCENE_FLAG_ROBUST): watertight triangle tests and conservative
+  /// box traversal. Off by default: it costs ~40 % of a LIDAR scan. The fast mode misses only
+  /// rays that meet a shared edge exactly from an origin on its plane; over the built-in
+  /// environments the two disagree on a few rays per million, each mode missing some the other
+  /// hits (docs/performance.md).
+  bool robust_traversal{false};
+};
+
 /// The static geometry of a simulated environment, in the world frame.
 ///
 /// Built once from a TriangleMesh (the BVH is built in the constructor). All const member
@@ -29,7 +39,7 @@ class World {
   /// Builds the acceleration structure.
   /// @throws std::invalid_argument when the mesh has no triangle, a non-finite vertex or an index
   ///         out of range.
-  explicit World(const TriangleMesh& mesh);
+  explicit World(const TriangleMesh& mesh, WorldOptions options = {});
   ~World();
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;
@@ -46,6 +56,13 @@ class World {
   /// As castRay, with the normal and triangle of the hit; empty on a miss.
   [[nodiscard]] std::optional<RayHit> intersect(const Vec3f& origin, const Vec3f& unit_dir,
                                                 float max_range) const;
+
+  /// As intersect, but only faces whose winding normal points against the ray count (a floor
+  /// seen from above, a ceiling from below); faces the ray leaves through are passed. Of two
+  /// coincident faces (a box standing on the floor) the one facing the ray is reported, which
+  /// a walk of intersect() calls cannot guarantee.
+  [[nodiscard]] std::optional<RayHit> intersectFacing(const Vec3f& origin, const Vec3f& unit_dir,
+                                                      float max_range) const;
 
   /// Batched castRay from one origin (packets of 16 rays). This is the LIDAR hot path.
   /// @param out_ranges one entry per direction: distance [m] or +infinity; must have
