@@ -226,8 +226,8 @@ struct EnvironmentRun::Impl {
     top_clearance = c.top_m;
     bottom_clearance = c.bottom_m;
     planner->setClearance(c);
-    const PointCloud cloud =
-        lidar.scan(world, T_world_body * T_body_sensor, truth.stamp, env.dust, rng);
+    lidar.scan(world, T_world_body * T_body_sensor, truth.stamp, env.dust, rng, scan_cloud);
+    const PointCloud& cloud = scan_cloud;
     std::optional<MissionCommand> cmd;
     if (mission) {
       const PointCloud bottom = sim::heightCloud(world, T_world_body, false, {}, height_rng);
@@ -432,6 +432,7 @@ struct EnvironmentRun::Impl {
   std::unique_ptr<HybridMission> mission;
   std::optional<double> mission_stuck_since;
   std::vector<Vec3f> bottom_points;
+  PointCloud scan_cloud;  // the LIDAR's storage, reused scan after scan
   std::mt19937_64 rng;
   std::mt19937_64 height_rng;
   Transform3 T_body_sensor{Transform3::Identity()};

@@ -157,6 +157,13 @@ Lidar::Lidar(LidarParams params) : params_(params) {
 
 PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, double stamp,
                        std::span<const DustVolume> dust, std::mt19937_64& rng) const {
+  PointCloud cloud;
+  scan(world, T_world_sensor, stamp, dust, rng, cloud);
+  return cloud;
+}
+
+void Lidar::scan(const World& world, const Transform3& T_world_sensor, double stamp,
+                 std::span<const DustVolume> dust, std::mt19937_64& rng, PointCloud& cloud) const {
   const std::size_t n = scan_dirs_.size();
   // Scratch buffers reused by each thread across scans.
   thread_local std::vector<Vec3f> dirs_world;
@@ -185,9 +192,9 @@ PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, dou
     }
   }
 
-  PointCloud cloud;
   cloud.stamp = stamp;
   cloud.frame = Frame::Sensor;
+  cloud.points.clear();
   const std::size_t capacity = params_.dual_return && !spheres.empty() ? 2 * n : n;
   cloud.points.reserve(capacity);
   const auto min_range = static_cast<float>(params_.min_range_m);
@@ -209,12 +216,33 @@ PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, dou
 
   const ReturnType wall_type = params_.dual_return ? ReturnType::Both : ReturnType::Single;
   if (spheres.empty()) {
+    // emit() unrolled into a write through a pointer: the same draws in the same order, without
+    // push_back's capacity check and reloads of the vector's end in the loop.
+    cloud.points.resize(n);
+    Point* out = cloud.points.data();
+    std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (std::isfinite(ranges[i])) {
-        emit(i, ranges[i], wallIntensity(abs_cos[i]), wall_type);
+      float range = ranges[i];
+      if (!std::isfinite(range)) {
+        continue;
       }
+      if (noisy) {
+        range += noise_std * irwinHall4(fast);
+      }
+      if (range < min_range || range > max_range) {
+        continue;
+      }
+      const Vec3f& d = scan_dirs_[i];
+      out[m++] = Point{d.x() * range,
+                       d.y() * range,
+                       d.z() * range,
+                       wallIntensity(abs_cos[i]),
+                       scan_rings_[i],
+                       wall_type,
+                       0};
     }
-    return cloud;
+    cloud.points.resize(m);
+    return;
   }
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -255,7 +283,6 @@ PointCloud Lidar::scan(const World& world, const Transform3& T_world_sensor, dou
       emit(i, wall, wallIntensity(abs_cos[i]), wall_type);
     }
   }
-  return cloud;
 }
 
 // --- clearance sensors ------------------------------------------------------------------------

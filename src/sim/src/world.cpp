@@ -67,6 +67,7 @@ struct World::Impl {
   RTCScene scene{nullptr};
   std::vector<Vec3f> vertices;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<Vec3f> unit_normals;  // per triangle, by winding; zero for a degenerate one
   Eigen::AlignedBox3f box;
 
   ~Impl() {
@@ -143,6 +144,13 @@ World::World(const TriangleMesh& mesh, WorldOptions options) : impl_(std::make_u
   impl_->vertices = mesh.vertices;
   impl_->triangles = mesh.triangles;
   impl_->box = mesh.bounds();
+  impl_->unit_normals.reserve(mesh.triangles.size());
+  for (const auto& tri : mesh.triangles) {
+    const Vec3f& a = mesh.vertices[tri[0]];
+    const Vec3f n = (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a);
+    const float len = n.norm();
+    impl_->unit_normals.push_back(len > 0.0F ? Vec3f(n / len) : Vec3f::Zero());
+  }
 
   // One thread for the BVH build: the machine is shared and the scenes are small.
   impl_->device = rtcNewDevice("threads=1");
@@ -269,8 +277,9 @@ std::optional<RayHit> World::intersectFacing(const Vec3f& origin, const Vec3f& u
 namespace {
 
 template <bool kWithCos>
-void castPackets(RTCScene scene, const Vec3f& origin, std::span<const Vec3f> dirs, float max_range,
-                 std::span<float> out_ranges, std::span<float> out_abs_cos) {
+void castPackets(RTCScene scene, const Vec3f* unit_normals, const Vec3f& origin,
+                 std::span<const Vec3f> dirs, float max_range, std::span<float> out_ranges,
+                 std::span<float> out_abs_cos) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -306,13 +315,8 @@ void castPackets(RTCScene scene, const Vec3f& origin, std::span<const Vec3f> dir
       const bool hit = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
       out_ranges[start + k] = hit ? rh.ray.tfar[k] : kInf;
       if constexpr (kWithCos) {
-        if (hit) {
-          const Vec3f ng(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]);
-          const float len = ng.norm();
-          out_abs_cos[start + k] = len > 0.0F ? std::abs(ng.dot(dirs[start + k])) / len : 0.0F;
-        } else {
-          out_abs_cos[start + k] = 0.0F;
-        }
+        out_abs_cos[start + k] =
+            hit ? std::abs(unit_normals[rh.hit.primID[k]].dot(dirs[start + k])) : 0.0F;
       }
     }
   }
@@ -323,14 +327,15 @@ void castPackets(RTCScene scene, const Vec3f& origin, std::span<const Vec3f> dir
 void World::castRays(const Vec3f& origin, std::span<const Vec3f> unit_dirs, float max_range,
                      std::span<float> out_ranges) const {
   assert(out_ranges.size() >= unit_dirs.size());
-  castPackets<false>(impl_->scene, origin, unit_dirs, max_range, out_ranges, {});
+  castPackets<false>(impl_->scene, nullptr, origin, unit_dirs, max_range, out_ranges, {});
 }
 
 void World::castRays(const Vec3f& origin, std::span<const Vec3f> unit_dirs, float max_range,
                      std::span<float> out_ranges, std::span<float> out_abs_cos) const {
   assert(out_ranges.size() >= unit_dirs.size());
   assert(out_abs_cos.size() >= unit_dirs.size());
-  castPackets<true>(impl_->scene, origin, unit_dirs, max_range, out_ranges, out_abs_cos);
+  castPackets<true>(impl_->scene, impl_->unit_normals.data(), origin, unit_dirs, max_range,
+                    out_ranges, out_abs_cos);
 }
 
 double World::distanceToSurface(const Vec3& p, double max_distance) const {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <vector>
 
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
@@ -238,6 +240,40 @@ TEST(LidarTest, DeterministicForASeed) {
     }
   }
   EXPECT_TRUE(differs);
+}
+
+// The reusing overload gives the returning one's output whatever the cloud held before: a
+// dusty dual-return scan (more points than rays), then clear scans from other poses.
+TEST(LidarTest, ScanIntoAReusedCloudEqualsAFreshScan) {
+  TriangleMesh mesh;
+  addBox(mesh, {-10.0, -3.0, -2.0}, {10.0, 3.0, 2.0});
+  const World world(mesh);
+  LidarParams p;
+  p.dual_return = true;
+  const Lidar lidar(p);
+  const std::vector<DustVolume> dust{{Vec3(3.0, 0.0, 0.0), 1.0, 1.0}};
+  std::mt19937_64 a(42);
+  std::mt19937_64 b(42);
+  PointCloud reused;
+  reused.points.assign(5, Point{1.0F, 2.0F, 3.0F, 4.0F, 5, ReturnType::Last, 0});
+  for (int k = 0; k < 3; ++k) {
+    const Transform3 T = makeTransform({0.0, 0.0, 0.3 * k}, Vec3(-2.0 * k, 0.5, 0.1 * k));
+    const std::span<const DustVolume> d =
+        k == 0 ? std::span<const DustVolume>(dust) : std::span<const DustVolume>();
+    const PointCloud fresh = lidar.scan(world, T, 0.1 * k, d, a);
+    lidar.scan(world, T, 0.1 * k, d, b, reused);
+    EXPECT_EQ(reused.stamp, fresh.stamp);
+    EXPECT_EQ(reused.frame, fresh.frame);
+    ASSERT_EQ(reused.size(), fresh.size()) << k;
+    for (std::size_t i = 0; i < fresh.size(); ++i) {
+      EXPECT_EQ(reused.points[i].x, fresh.points[i].x);
+      EXPECT_EQ(reused.points[i].y, fresh.points[i].y);
+      EXPECT_EQ(reused.points[i].z, fresh.points[i].z);
+      EXPECT_EQ(reused.points[i].intensity, fresh.points[i].intensity);
+      EXPECT_EQ(reused.points[i].ring, fresh.points[i].ring);
+      EXPECT_EQ(reused.points[i].return_type, fresh.points[i].return_type);
+    }
+  }
 }
 
 TEST(LidarTest, NoiseHasTheRequestedSpread) {

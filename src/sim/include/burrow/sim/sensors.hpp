@@ -75,6 +75,11 @@ class Lidar {
   [[nodiscard]] PointCloud scan(const World& world, const Transform3& T_world_sensor, double stamp,
                                 std::span<const DustVolume> dust, std::mt19937_64& rng) const;
 
+  /// As scan(), into `out` (its points are replaced): a caller scanning every 100 ms reuses the
+  /// cloud's storage instead of allocating 28,800 points each time. Same output as scan().
+  void scan(const World& world, const Transform3& T_world_sensor, double stamp,
+            std::span<const DustVolume> dust, std::mt19937_64& rng, PointCloud& out) const;
+
   [[nodiscard]] const LidarParams& params() const { return params_; }
   /// Unit ray directions in the sensor frame (raysPerScan() of them).
   [[nodiscard]] std::span<const Vec3f> directions() const { return directions_; }
