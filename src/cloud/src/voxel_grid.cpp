@@ -51,13 +51,14 @@ void VoxelGrid::grow() {
       s = (s + 1) & mask;
     }
     slots_[s] = slot;
+    order_[slot.voxel] = static_cast<std::uint32_t>(s);
   }
 }
 
 void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
   out.clear();
-  cells_.clear();
-  cells_.reserve(in.size());  // untouched capacity costs no memory traffic
+  order_.clear();
+  order_.reserve(in.size());  // untouched capacity costs no memory traffic
   skipped_ = 0;
   if (++generation_ == 0) {  // stamp wrap-around: forget every slot explicitly
     std::fill(slots_.begin(), slots_.end(), Slot{});
@@ -69,13 +70,19 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
   // Scans come ring by ring: consecutive points usually share a voxel, so remember the last
   // one and skip the hash probe for a run of points in it (same sums in the same order).
   std::uint64_t last_key = ~std::uint64_t{0};  // no valid key has the top bit set
-  std::uint32_t last_cell = 0;
+  std::size_t last_slot = 0;
   const bool nearest = params_.nearest_to_origin;
   nearest_.clear();
-  auto keepNearest = [&](std::uint32_t cell, const Vec3f& p) {
-    const float d2 = p.squaredNorm();
-    if (d2 < nearest_[cell].d2) {
-      nearest_[cell] = Nearest{p, d2};
+  auto add = [&](Slot& slot, const Vec3f& p) {
+    slot.sx += p.x();
+    slot.sy += p.y();
+    slot.sz += p.z();
+    ++slot.count;
+    if (nearest) {
+      const float d2 = p.squaredNorm();
+      if (d2 < nearest_[slot.voxel].d2) {
+        nearest_[slot.voxel] = Nearest{p, d2};
+      }
     }
   };
   for (const Vec3f& p : in) {
@@ -85,14 +92,7 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
       continue;
     }
     if (*key == last_key) {
-      Cell& cell = cells_[last_cell];
-      cell.sx += p.x();
-      cell.sy += p.y();
-      cell.sz += p.z();
-      ++cell.count;
-      if (nearest) {
-        keepNearest(last_cell, p);
-      }
+      add(slots_[last_slot], p);
       continue;
     }
     last_key = *key;
@@ -100,42 +100,37 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
     while (true) {
       Slot& slot = slots_[s];
       if (slot.stamp != gen) {
-        last_cell = static_cast<std::uint32_t>(cells_.size());
-        slot = Slot{*key, gen, last_cell};
-        cells_.push_back(Cell{p.x(), p.y(), p.z(), 1});
+        const auto voxel = static_cast<std::uint32_t>(order_.size());
+        slot = Slot{*key, gen, 1, p.x(), p.y(), p.z(), voxel};
+        order_.push_back(static_cast<std::uint32_t>(s));
         if (nearest) {
           nearest_.push_back(Nearest{p, p.squaredNorm()});
         }
-        if (cells_.size() * 2 > slots_.size()) {  // keep the load factor <= 0.5
+        last_slot = s;
+        if (order_.size() * 2 > slots_.size()) {  // keep the load factor <= 0.5
           grow();
           mask = slots_.size() - 1;
+          last_slot = order_[voxel];
         }
         break;
       }
       if (slot.key == *key) {
-        last_cell = slot.cell;
-        Cell& cell = cells_[slot.cell];
-        cell.sx += p.x();
-        cell.sy += p.y();
-        cell.sz += p.z();
-        ++cell.count;
-        if (nearest) {
-          keepNearest(slot.cell, p);
-        }
+        last_slot = s;
+        add(slot, p);
         break;
       }
       s = (s + 1) & mask;
     }
   }
   const std::uint32_t min_points = params_.min_points;
-  for (std::size_t c = 0; c < cells_.size(); ++c) {
-    const Cell& cell = cells_[c];
-    if (cell.count >= min_points) {
+  for (std::size_t v = 0; v < order_.size(); ++v) {
+    const Slot& slot = slots_[order_[v]];
+    if (slot.count >= min_points) {
       if (nearest) {
-        out.push_back(nearest_[c].p);
+        out.push_back(nearest_[v].p);
       } else {
-        const float inv = 1.0F / static_cast<float>(cell.count);
-        out.emplace_back(cell.sx * inv, cell.sy * inv, cell.sz * inv);
+        const float inv = 1.0F / static_cast<float>(slot.count);
+        out.emplace_back(slot.sx * inv, slot.sy * inv, slot.sz * inv);
       }
     }
   }

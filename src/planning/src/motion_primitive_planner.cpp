@@ -18,6 +18,10 @@ namespace {
 // (range noise between samples and the start) [m], and never below the floor [m].
 constexpr float kEscapeTolerance = 0.005F;
 constexpr float kMinEscapeClearance = 0.05F;
+// Reach of the start's free-ball query beyond the near-collision buffer [m], and the margin
+// that keeps float round-off from skipping a sample the bounded query would have found.
+constexpr float kFreeBallReach = 3.0F;
+constexpr float kFreeBallMargin = 1e-4F;
 
 using detail::require;
 
@@ -249,6 +253,19 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     }
   }
 
+  // Free ball around the start: a sample s with |s - start| <= D0 - cap, D0 the start's distance
+  // to the nearest point, is at least cap from every point (triangle inequality), so its
+  // bounded query (bound d <= cap) would find nothing and leave d as it is. Skipping those
+  // queries changes no result; in open space it spares most of the fan's first samples.
+  const Vec3f start_f = start.position.cast<float>();
+  float free_r2 = -1.0F;
+  if (tree != nullptr && !tree->empty()) {
+    const float bound = cap + kFreeBallReach;
+    const NearestResult r = tree->nearest(start_f, bound);
+    const float free_r = (r.found ? r.distance : bound) - cap - kFreeBallMargin;
+    free_r2 = free_r > 0.0F ? free_r * free_r : -1.0F;
+  }
+
   const bool body = input.frame != Frame::Odometry;
   constexpr double kLineSpacing = 0.1;
   const bool check_line = params_.target.check_command_m > 0.0;
@@ -269,6 +286,9 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
     if (tree != nullptr && !tree->empty()) {
       const Vec3f* samples = out.primitives.samples.data() + static_cast<std::size_t>(i) * n_samples;
       for (std::uint32_t k = 0; k < n_samples; ++k) {
+        if ((samples[k] - start_f).squaredNorm() <= free_r2) {
+          continue;
+        }
         if (lowerMinDistance(*tree, samples[k], col, d)) {
           break;
         }

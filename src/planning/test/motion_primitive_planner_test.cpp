@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <random>
 
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
@@ -229,6 +231,54 @@ TEST(MotionPrimitivePlanner, AerialModeClimbsOverALowBarrier) {
   if (ground.status == PlannerStatus::Running) {
     EXPECT_GT(std::abs(ground.primitives.primitives[*ground.selected].azimuth_rad), 1.0);
   }
+}
+
+// Oracle: every primitive's classification and clearance equal those from a brute-force nearest
+// neighbour at each of its samples. Clouds range from empty around the start (where the free ball
+// spares the first samples' queries) to dense, in both modes, from fixed seeds.
+TEST(MotionPrimitivePlanner, EvaluationsMatchBruteForceOverEverySample) {
+  const MotionPrimitivePlannerParams params = MotionPrimitivePlannerParams::defaults();
+  const CostParams& cp = params.cost;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  int compared = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const auto mode = trial % 2 == 0 ? MobilityMode::Ground : MobilityMode::Aerial;
+    const State s = stateAt(0.0, 0.0, 0.0, 0.4 * trial, 0.3 * (trial % 3));
+    const float hole = 0.3F * static_cast<float>(trial % 8);  // no point this close to the start
+    const int n = 50 * (1 + trial % 5) * (1 + trial % 3);
+    std::vector<Vec3f> pts;
+    while (static_cast<int>(pts.size()) < n) {
+      const Vec3f p = s.position.cast<float>() + Vec3f(3.0F * u(rng), 3.0F * u(rng), 1.2F * u(rng));
+      if ((p - s.position.cast<float>()).norm() >= hole) {
+        pts.push_back(p);
+      }
+    }
+    const PlanResult r = planOn(pts, s, mode);
+    const auto& prims = r.primitives.primitives;
+    ASSERT_EQ(r.evaluations.size(), prims.size());
+    const std::uint32_t per = r.primitives.samples_per_primitive;
+    for (std::size_t i = 0; i < prims.size(); ++i) {
+      if (!prims[i].feasible || prims[i].kind != PrimitiveKind::Regular) {
+        continue;
+      }
+      float d = std::numeric_limits<float>::infinity();
+      for (std::uint32_t k = 0; k < per; ++k) {
+        d = std::min(d, bruteForceNearest(pts, r.primitives.samples[i * per + k]).distance);
+      }
+      const PrimitiveEvaluation& e = r.evaluations[i];
+      if (d <= cp.collision_buffer_m) {
+        EXPECT_EQ(e.classification, PrimitiveClass::Collision) << trial << " " << i;
+      } else if (d < cp.near_collision_buffer_m) {
+        EXPECT_EQ(e.classification, PrimitiveClass::NearCollision) << trial << " " << i;
+        EXPECT_NEAR(e.min_distance_m, d, 1e-5) << trial << " " << i;
+      } else {
+        EXPECT_EQ(e.classification, PrimitiveClass::Free) << trial << " " << i << " " << d;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000);
 }
 
 TEST(MotionPrimitivePlanner, DeterministicForTheSameInput) {

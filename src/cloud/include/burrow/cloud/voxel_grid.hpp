@@ -46,31 +46,31 @@ class VoxelGrid {
   /// Points skipped by the last filter() call (non-finite or voxel index out of range).
   [[nodiscard]] std::size_t skipped() const { return skipped_; }
   /// Occupied voxels in the last filter() call (before the min_points test).
-  [[nodiscard]] std::size_t occupiedVoxels() const { return cells_.size(); }
+  [[nodiscard]] std::size_t occupiedVoxels() const { return order_.size(); }
 
  private:
-  struct Cell {  // float sums (as PCL), plenty for the centroid of a voxel's points
-    float sx{0.0F};
-    float sy{0.0F};
-    float sz{0.0F};
-    std::uint32_t count{0};
-  };
   struct Nearest {  // nearest_to_origin: the voxel's point with the smallest |p|^2 (first on ties)
     Vec3f p{Vec3f::Zero()};
     float d2{0.0F};
   };
-  struct Slot {
+  // A voxel's sums live in its hash slot (one cache line touched per point, not two). Float sums
+  // as PCL's, plenty for the centroid of a voxel's points.
+  struct alignas(32) Slot {
     std::uint64_t key{0};
     std::uint32_t stamp{0};  // slot is empty unless stamp == generation_
-    std::uint32_t cell{0};
+    std::uint32_t count{0};
+    float sx{0.0F};
+    float sy{0.0F};
+    float sz{0.0F};
+    std::uint32_t voxel{0};  // order of first appearance: index into order_ and nearest_
   };
   void grow();
 
   VoxelGridParams params_;
   float inv_leaf_{1.0F};
   std::vector<Slot> slots_;
-  std::vector<Cell> cells_;
-  std::vector<Nearest> nearest_;  // parallel to cells_ when params_.nearest_to_origin
+  std::vector<std::uint32_t> order_;  // slot of each voxel, in order of first appearance
+  std::vector<Nearest> nearest_;      // per voxel when params_.nearest_to_origin
   std::uint32_t generation_{0};
   unsigned shift_{64};
   std::size_t skipped_{0};
