@@ -24,8 +24,8 @@ const char* environmentName(int index) { return index == 0 ? "corridor_2" : "sin
 struct Scene {
   Environment env;
   World world;
-  explicit Scene(const char* name)
-      : env(makeBuiltinEnvironment(name, 1).value()), world(env.mesh) {}
+  explicit Scene(const char* name, WorldOptions options = {})
+      : env(makeBuiltinEnvironment(name, 1).value()), world(env.mesh, options) {}
 };
 
 const Scene& scene(int index) {
@@ -121,6 +121,35 @@ BENCHMARK(BM_LidarScan)
     ->Args({0, 0})
     ->Args({1, 0})
     ->Args({0, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The LIDAR scan of BM_LidarScan with Embree's robust traversal (sim.robust_ray_casting) against
+// the default fast traversal, in the same process: the ratio is the option's cost.
+void BM_LidarScanTraversal(benchmark::State& state) {
+  const bool robust = state.range(1) != 0;
+  static const Scene robust_corridor("corridor_2", WorldOptions{.robust_traversal = true});
+  static const Scene robust_maze("sinusoid_maze", WorldOptions{.robust_traversal = true});
+  const int index = static_cast<int>(state.range(0));
+  const Scene& s = robust ? (index == 0 ? robust_corridor : robust_maze) : scene(index);
+  state.SetLabel(std::string(environmentName(index)) + (robust ? " robust" : " fast"));
+  const Lidar lidar;
+  const Transform3 T = sensorPose(s.env);
+  std::mt19937_64 rng(1);
+  burrow::PointCloud cloud;
+  for (auto _ : state) {
+    lidar.scan(s.world, T, 0.0, s.env.dust, rng, cloud);
+    benchmark::DoNotOptimize(cloud.points.data());
+  }
+  const auto n = static_cast<double>(state.iterations() * lidar.directions().size());
+  state.counters["rays_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarScanTraversal)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

@@ -246,9 +246,9 @@ struct SimOptions {
   double dt_s{0.01};  ///< kinematics step [s] (100 Hz); the clock never reads wall time
   double trajectory_sample_s{0.1};        ///< trajectory recorded for the report every this [s]
   double clearance_sensor_range_m{10.0};  ///< range of the sonars / top ray [m]
-  /// Embree's robust traversal for every ray of the run (sim::WorldOptions). Off: ~40 % faster
-  /// scans; only rays meeting a shared edge exactly from an origin on its plane can slip
-  /// through (a few per million in the built-in environments).
+  /// Embree's robust traversal for every ray of the run (sim::WorldOptions). Off (default):
+  /// scans 8-15 % faster; only rays meeting a shared edge exactly from an origin on its plane
+  /// can slip through (a few per million in the built-in environments).
   bool robust_ray_casting{false};
   /// @throws ConfigError naming the bad field.
   void validate() const;

@@ -22,7 +22,8 @@ struct RayHit {
 /// How World builds and traverses its BVH.
 struct WorldOptions {
   /// Embree's robust mode (RTC_SCENE_FLAG_ROBUST): watertight triangle tests and conservative
-  /// box traversal. Off by default: it costs ~40 % of a LIDAR scan. The fast mode misses only
+  /// box traversal. Off by default: it makes a LIDAR scan 9-18 % slower (ring-ordered packets;
+  /// ~70 % for column-ordered ones, BM_CastRaysScan). The fast mode misses only
   /// rays that meet a shared edge exactly from an origin on its plane; over the built-in
   /// environments the two disagree on a few rays per million, each mode missing some the other
   /// hits (docs/performance.md).
