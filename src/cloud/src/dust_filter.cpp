@@ -54,6 +54,27 @@ bool isPair(ReturnType a, ReturnType b) {
          (a == ReturnType::Last && b == ReturnType::Strongest);
 }
 
+/// Insertion sort of [first, last) that gives up after `budget` element moves (then the range
+/// is a permutation of the input, partly sorted). Linear on nearly sorted input.
+template <typename It, typename Less>
+bool insertionSortWithin(It first, It last, Less less, std::size_t budget) {
+  std::size_t moves = 0;
+  for (It i = first + (first == last ? 0 : 1); i < last; ++i) {
+    const auto value = *i;
+    It j = i;
+    while (j > first && less(value, *(j - 1))) {
+      *j = *(j - 1);
+      --j;
+      if (++moves > budget) {
+        *j = value;
+        return false;
+      }
+    }
+    *j = value;
+  }
+  return true;
+}
+
 }  // namespace
 
 DustFilter::DustFilter(DustFilterParams params) : params_(params) { params_.validate(); }
@@ -199,11 +220,15 @@ std::size_t DustFilter::apply(std::vector<Point>& points) {
       continue;
     }
     // Drivers emit rings in azimuth order, usually rotated once across +-pi: avoid a full sort.
+    // Range noise makes the two returns of one firing differ in azimuth by an ulp or so, which
+    // leaves the ring nearly sorted: an insertion sort with a budget of a few moves per point.
+    // The order by (azimuth, index) is total, so every path gives the same permutation.
     if (!std::is_sorted(first, last, by_azimuth)) {
       const auto descent = std::is_sorted_until(first, last, by_azimuth);
+      const auto count = static_cast<std::size_t>(last - first);
       if (std::is_sorted(descent, last, by_azimuth) && !by_azimuth(*first, *(last - 1))) {
         std::rotate(first, descent, last);
-      } else {
+      } else if (!insertionSortWithin(first, last, by_azimuth, 2 * count + 64)) {
         sort_scratch_.clear();
         for (auto it = first; it != last; ++it) {
           sort_scratch_.emplace_back(azimuth_[*it], *it);

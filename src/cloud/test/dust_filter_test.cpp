@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include "burrow/cloud/synthetic_scan.hpp"
 #include "burrow/core/error.hpp"
@@ -160,6 +162,55 @@ TEST(DustFilter, InputOrderDoesNotMatter) {
   DustFilter b(enabledParams());
   EXPECT_EQ(a.apply(points), b.apply(shuffled));
   EXPECT_EQ(points.size(), shuffled.size());
+}
+
+// Rings in order but for neighbours swapped here and there (what range noise does to the two
+// returns of one firing), rotated, or shuffled: the insertion-sort, rotation and full-sort paths
+// keep the same points.
+TEST(DustFilter, NearlySortedRotatedAndShuffledRingsKeepTheSamePoints) {
+  const auto base = syntheticScan(dustyTunnel(true), kSensor, {}, 4).points;
+  const auto keyOf = [](const Point& p) {
+    return std::tuple(p.ring, p.x, p.y, p.z, static_cast<int>(p.return_type));
+  };
+  const auto kept = [&](std::vector<Point> points) {
+    DustFilter f(enabledParams());
+    f.apply(points);
+    std::vector<decltype(keyOf(points[0]))> keys;
+    for (const Point& p : points) {
+      keys.push_back(keyOf(p));
+    }
+    std::sort(keys.begin(), keys.end());
+    return keys;
+  };
+  const auto reference = kept(base);
+  ASSERT_LT(reference.size(), base.size());  // the filter removed some dust
+
+  // Swap every 7th pair of consecutive points of the same ring.
+  auto nearly = base;
+  std::vector<std::vector<std::size_t>> by_ring;
+  for (std::size_t i = 0; i < nearly.size(); ++i) {
+    by_ring.resize(std::max<std::size_t>(by_ring.size(), nearly[i].ring + 1U));
+    by_ring[nearly[i].ring].push_back(i);
+  }
+  std::size_t swaps = 0;
+  for (const auto& ring : by_ring) {
+    for (std::size_t k = 0; k + 1 < ring.size(); k += 7) {
+      std::swap(nearly[ring[k]], nearly[ring[k + 1]]);
+      ++swaps;
+    }
+  }
+  ASSERT_GT(swaps, 100U);
+  EXPECT_EQ(kept(nearly), reference);
+
+  auto rotated = base;
+  std::rotate(rotated.begin(), rotated.begin() + static_cast<std::ptrdiff_t>(rotated.size() / 3),
+              rotated.end());
+  EXPECT_EQ(kept(rotated), reference);
+
+  auto shuffled = base;
+  std::mt19937_64 rng(7);
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  EXPECT_EQ(kept(shuffled), reference);
 }
 
 TEST(DustFilter, NonFinitePointsAreIgnoredAndKept) {
