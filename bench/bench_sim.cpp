@@ -4,7 +4,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <string>
 
@@ -93,6 +95,22 @@ BENCHMARK(BM_CastRay1)
 
 // Full VLP-16 scan: rotation, casting, noise, point output; range(1) = 1 adds the dusty tunnel's
 // dust in dual-return mode.
+// Scans from `T` into one reused cloud; rays/s and the mean points per scan.
+void scanLoop(benchmark::State& state, const Lidar& lidar, const Scene& s, const Transform3& T) {
+  std::mt19937_64 rng(1);
+  burrow::PointCloud cloud;
+  std::size_t points = 0;
+  for (auto _ : state) {
+    lidar.scan(s.world, T, 0.0, s.env.dust, rng, cloud);
+    points += cloud.size();
+    benchmark::DoNotOptimize(cloud.points.data());
+  }
+  const auto n = static_cast<double>(state.iterations() * lidar.directions().size());
+  state.counters["rays_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["points"] = static_cast<double>(points) /
+                             static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+}
+
 void BM_LidarScan(benchmark::State& state) {
   const bool dusty = state.range(1) != 0;
   static const Scene dust_scene("dusty_tunnel");
@@ -105,17 +123,7 @@ void BM_LidarScan(benchmark::State& state) {
   if (dusty) {
     T.translation().x() = s.env.dust.front().center.x() - 1.0;  // inside the first cloud
   }
-  std::mt19937_64 rng(1);
-  std::size_t points = 0;
-  for (auto _ : state) {
-    const auto cloud = lidar.scan(s.world, T, 0.0, s.env.dust, rng);
-    points += cloud.size();
-    benchmark::DoNotOptimize(cloud.points.data());
-  }
-  const auto n = static_cast<double>(state.iterations() * lidar.directions().size());
-  state.counters["rays_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
-  state.counters["points"] = static_cast<double>(points) /
-                             static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
+  scanLoop(state, lidar, s, T);
 }
 BENCHMARK(BM_LidarScan)
     ->Args({0, 0})
@@ -134,16 +142,7 @@ void BM_LidarScanTraversal(benchmark::State& state) {
   const int index = static_cast<int>(state.range(0));
   const Scene& s = robust ? (index == 0 ? robust_corridor : robust_maze) : scene(index);
   state.SetLabel(std::string(environmentName(index)) + (robust ? " robust" : " fast"));
-  const Lidar lidar;
-  const Transform3 T = sensorPose(s.env);
-  std::mt19937_64 rng(1);
-  burrow::PointCloud cloud;
-  for (auto _ : state) {
-    lidar.scan(s.world, T, 0.0, s.env.dust, rng, cloud);
-    benchmark::DoNotOptimize(cloud.points.data());
-  }
-  const auto n = static_cast<double>(state.iterations() * lidar.directions().size());
-  state.counters["rays_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  scanLoop(state, Lidar{}, s, sensorPose(s.env));
 }
 BENCHMARK(BM_LidarScanTraversal)
     ->Args({0, 0})

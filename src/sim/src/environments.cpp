@@ -909,15 +909,10 @@ std::optional<double> groundHeight(const Environment& env, const World& world, c
   // undersides of ceiling obstacles, which the ray starts inside) are passed.
   const auto z = static_cast<float>(env.ceiling_height_m - 1e-3);
   const float z_stop = world.bounds().min().z() - 1.0F;
-  if (!(z > z_stop) || !xy.allFinite()) {
+  if (!(z > z_stop)) {
     return std::nullopt;
   }
-  const Vec3f origin(static_cast<float>(xy.x()), static_cast<float>(xy.y()), z);
-  const auto hit = world.intersectFacing(origin, Vec3f(0.0F, 0.0F, -1.0F), z - z_stop);
-  if (!hit) {
-    return std::nullopt;
-  }
-  return static_cast<double>(z - hit->distance);
+  return groundHeightBelow(world, Vec3(xy.x(), xy.y(), z), z - z_stop);
 }
 
 }  // namespace burrow::sim

@@ -194,9 +194,13 @@ void Lidar::scan(const World& world, const Transform3& T_world_sensor, double st
 
   cloud.stamp = stamp;
   cloud.frame = Frame::Sensor;
-  cloud.points.clear();
+  // Points are written through a pointer (no push_back capacity check in the loop) and the
+  // cloud cut to the count at the end; growing to `capacity` initialises only the points the
+  // previous scan did not already hold.
   const std::size_t capacity = params_.dual_return && !spheres.empty() ? 2 * n : n;
-  cloud.points.reserve(capacity);
+  cloud.points.resize(capacity);
+  Point* out = cloud.points.data();
+  std::size_t m = 0;
   const auto min_range = static_cast<float>(params_.min_range_m);
   const auto noise_std = static_cast<float>(params_.range_noise_std_m);
   const bool noisy = noise_std > 0.0F;
@@ -210,36 +214,16 @@ void Lidar::scan(const World& world, const Transform3& T_world_sensor, double st
       return;
     }
     const Vec3f& d = scan_dirs_[i];
-    cloud.points.push_back(
-        Point{d.x() * range, d.y() * range, d.z() * range, intensity, scan_rings_[i], type, 0});
+    out[m++] =
+        Point{d.x() * range, d.y() * range, d.z() * range, intensity, scan_rings_[i], type, 0};
   };
 
   const ReturnType wall_type = params_.dual_return ? ReturnType::Both : ReturnType::Single;
   if (spheres.empty()) {
-    // emit() unrolled into a write through a pointer: the same draws in the same order, without
-    // push_back's capacity check and reloads of the vector's end in the loop.
-    cloud.points.resize(n);
-    Point* out = cloud.points.data();
-    std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      float range = ranges[i];
-      if (!std::isfinite(range)) {
-        continue;
+      if (std::isfinite(ranges[i])) {
+        emit(i, ranges[i], wallIntensity(abs_cos[i]), wall_type);
       }
-      if (noisy) {
-        range += noise_std * irwinHall4(fast);
-      }
-      if (range < min_range || range > max_range) {
-        continue;
-      }
-      const Vec3f& d = scan_dirs_[i];
-      out[m++] = Point{d.x() * range,
-                       d.y() * range,
-                       d.z() * range,
-                       wallIntensity(abs_cos[i]),
-                       scan_rings_[i],
-                       wall_type,
-                       0};
     }
     cloud.points.resize(m);
     return;
@@ -283,6 +267,7 @@ void Lidar::scan(const World& world, const Transform3& T_world_sensor, double st
       emit(i, wall, wallIntensity(abs_cos[i]), wall_type);
     }
   }
+  cloud.points.resize(m);
 }
 
 // --- clearance sensors ------------------------------------------------------------------------

@@ -206,31 +206,19 @@ float World::castRay(const Vec3f& origin, const Vec3f& unit_dir, float max_range
 
 namespace {
 
-using Triangles = std::vector<std::array<std::uint32_t, 3>>;
-
-Vec3f windingNormal(const std::vector<Vec3f>& vertices, const Triangles& triangles,
-                    std::uint32_t triangle) {
-  const auto& tri = triangles[triangle];
-  const Vec3f& a = vertices[tri[0]];
-  return (vertices[tri[1]] - a).cross(vertices[tri[2]] - a);
-}
-
-std::optional<RayHit> toRayHit(const std::vector<Vec3f>& vertices, const Triangles& triangles,
-                               const RTCRayHit& rh) {
+std::optional<RayHit> toRayHit(const std::vector<Vec3f>& unit_normals, const RTCRayHit& rh) {
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
     return std::nullopt;
   }
-  const Vec3f n = windingNormal(vertices, triangles, rh.hit.primID);
-  const float len = n.norm();
-  return RayHit{rh.ray.tfar, len > 0.0F ? Vec3f(n / len) : Vec3f::UnitZ(), rh.hit.primID};
+  const Vec3f& n = unit_normals[rh.hit.primID];
+  return RayHit{rh.ray.tfar, n != Vec3f::Zero() ? n : Vec3f::UnitZ(), rh.hit.primID};
 }
 
 /// Intersect context whose filter rejects faces the ray leaves through. Embree passes the
-/// context to the filter, so the World rides along behind it (standard-layout, first member).
+/// context to the filter, so the normals ride along behind it (standard-layout, first member).
 struct FacingContext {
   RTCIntersectContext context;
-  const std::vector<Vec3f>* vertices;
-  const Triangles* triangles;
+  const Vec3f* unit_normals;
 };
 
 void rejectFacesLeft(const RTCFilterFunctionNArguments* args) {
@@ -241,8 +229,7 @@ void rejectFacesLeft(const RTCFilterFunctionNArguments* args) {
     }
     const Vec3f dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
                     RTCRayN_dir_z(args->ray, args->N, i));
-    const Vec3f n =
-        windingNormal(*self->vertices, *self->triangles, RTCHitN_primID(args->hit, args->N, i));
+    const Vec3f& n = self->unit_normals[RTCHitN_primID(args->hit, args->N, i)];
     if (!(n.dot(dir) < 0.0F)) {
       args->valid[i] = 0;
     }
@@ -258,7 +245,7 @@ std::optional<RayHit> World::intersect(const Vec3f& origin, const Vec3f& unit_di
   RTCRayHit rh;
   initRay(rh, origin, unit_dir, max_range);
   rtcIntersect1(impl_->scene, &context, &rh);
-  return toRayHit(impl_->vertices, impl_->triangles, rh);
+  return toRayHit(impl_->unit_normals, rh);
 }
 
 std::optional<RayHit> World::intersectFacing(const Vec3f& origin, const Vec3f& unit_dir,
@@ -266,12 +253,11 @@ std::optional<RayHit> World::intersectFacing(const Vec3f& origin, const Vec3f& u
   FacingContext facing{};
   rtcInitIntersectContext(&facing.context);
   facing.context.filter = rejectFacesLeft;
-  facing.vertices = &impl_->vertices;
-  facing.triangles = &impl_->triangles;
+  facing.unit_normals = impl_->unit_normals.data();
   RTCRayHit rh;
   initRay(rh, origin, unit_dir, max_range);
   rtcIntersect1(impl_->scene, &facing.context, &rh);
-  return toRayHit(impl_->vertices, impl_->triangles, rh);
+  return toRayHit(impl_->unit_normals, rh);
 }
 
 namespace {
