@@ -6,6 +6,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -122,8 +123,25 @@ const PointCloud& realScan() {
   return scan;
 }
 
-const PointCloud& sceneFor(int which) { return which == 0 ? tunnelScan() : realScan(); }
-const char* nameFor(int which) { return which == 0 ? "tunnel_4x3m_28800" : "nebula_vlp16_14831"; }
+// The synthetic tunnel scan in the simulated LIDAR's order (ring by ring, azimuth ascending;
+// burrow::sim::Lidar casts 16 neighbouring azimuths of one ring per packet), where consecutive
+// points mostly share a voxel. The two others are in firing (column) order.
+const PointCloud& ringOrderedTunnelScan() {
+  static const PointCloud scan = [] {
+    PointCloud c = tunnelScan();
+    std::stable_sort(c.points.begin(), c.points.end(),
+                     [](const Point& a, const Point& b) { return a.ring < b.ring; });
+    return c;
+  }();
+  return scan;
+}
+
+const PointCloud& sceneFor(int which) {
+  return which == 0 ? tunnelScan() : which == 1 ? realScan() : ringOrderedTunnelScan();
+}
+const char* nameFor(int which) {
+  return which == 0 ? "tunnel_4x3m_28800" : which == 1 ? "nebula_vlp16_14831" : "tunnel_ring_order";
+}
 
 std::vector<Vec3f> positions(const PointCloud& cloud) {
   std::vector<Vec3f> out;
@@ -152,6 +170,7 @@ void BM_VoxelGrid(benchmark::State& state) {
 BENCHMARK(BM_VoxelGrid)
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
@@ -180,6 +199,7 @@ void BM_PclVoxelGrid(benchmark::State& state) {
 BENCHMARK(BM_PclVoxelGrid)
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);
@@ -205,6 +225,7 @@ void BM_CloudProcessor(benchmark::State& state) {
 BENCHMARK(BM_CloudProcessor)
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMicrosecond)
     ->Repetitions(5)
     ->ReportAggregatesOnly(true);

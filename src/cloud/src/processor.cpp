@@ -33,6 +33,7 @@ CloudProcessor::CloudProcessor(CloudFilterParams params)
       surface_(params_.ground_surface) {
   for (const Box& b : params_.crop_boxes_body) {
     crop_boxes_.emplace_back(b.min.cast<float>(), b.max.cast<float>());
+    crop_bounds_.extend(crop_boxes_.back());
   }
 }
 
@@ -73,26 +74,44 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
   std::size_t in_range = 0;
   // With the dust filter, the far cut waits until after it: a dust return is recognised by the
   // far Last return of the same firing, which must still be there.
-  const double max2_first = dust ? std::numeric_limits<double>::infinity() : max2;
   auto squaredRange = [](const Point& p) {
     return static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
            static_cast<double>(p.z) * p.z;
   };
-  for (const Point& p : raw.points) {
-    const double r2 = squaredRange(p);
-    if (params_.drop_invalid && (!finitePoint(p) || r2 < eps2)) {
-      continue;
-    }
-    ++counts.valid;
-    if (params_.range_filter && !(r2 >= min2 && r2 <= max2_first)) {  // NaN fails too
-      continue;
-    }
-    if (dust) {
+  if (dust) {
+    for (const Point& p : raw.points) {
+      const double r2 = squaredRange(p);
+      if (params_.drop_invalid && (!finitePoint(p) || r2 < eps2)) {
+        continue;
+      }
+      ++counts.valid;
+      if (params_.range_filter && !(r2 >= min2)) {  // NaN fails too
+        continue;
+      }
       scratch_.push_back(p);
-    } else {
-      ++in_range;
-      toBody(p);
     }
+  } else {
+    // Branch free but for the crop boxes' bounding box, which almost every point misses: each
+    // point is written, and the output index advances by whether it is kept.
+    const bool drop_invalid = params_.drop_invalid;
+    const bool range_filter = params_.range_filter;
+    body_points_.resize(raw.points.size());
+    Vec3f* out_body = body_points_.data();
+    std::size_t valid = 0;
+    std::size_t kept = 0;
+    for (const Point& p : raw.points) {
+      const double r2 = squaredRange(p);
+      const bool ok = !drop_invalid || (finitePoint(p) & (r2 >= eps2));
+      const bool near = ok & (!range_filter || ((r2 >= min2) & (r2 <= max2)));  // NaN fails
+      const Vec3f p_body = r_bs * p.xyz() + t_bs;
+      const bool cropped = crop && crop_bounds_.contains(p_body) && insideAny(crop_boxes_, p_body);
+      out_body[kept] = p_body;
+      valid += ok ? 1U : 0U;
+      in_range += near ? 1U : 0U;
+      kept += near & !cropped ? 1U : 0U;
+    }
+    body_points_.resize(kept);
+    counts.valid = valid;
   }
 
   // 3. Dust (sensor frame, per ring), then 4-5. sensor -> body and crop boxes (the wheels).

@@ -9,6 +9,7 @@ namespace burrow {
 namespace {
 
 constexpr std::size_t kInitialSlots = 1024;  // power of two
+constexpr std::size_t kKeyBlock = 256;       // keys computed ahead of the probes (2 KiB)
 // A multiply alone mixes the high (x) bits of the key poorly: x-neighbour voxels then cluster
 // in the table. One xor-shift before and after the multiply (a short Murmur3 finalizer) spreads
 // every axis over the slot bits taken from the top.
@@ -67,59 +68,77 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
   std::size_t mask = slots_.size() - 1;
   const std::uint32_t gen = generation_;
 
-  // Scans come ring by ring: consecutive points usually share a voxel, so remember the last
-  // one and skip the hash probe for a run of points in it (same sums in the same order).
-  std::uint64_t last_key = ~std::uint64_t{0};  // no valid key has the top bit set
+  // Scans come ring by ring: consecutive points usually share a voxel. A run of them is summed
+  // in registers from the slot's sums and stored once: the same additions in the same order as
+  // one point at a time, without a store-to-load dependency through the slot per point.
+  std::uint64_t last_key = detail::kInvalidVoxelKey - 1;  // neither a valid nor the invalid key
   std::size_t last_slot = 0;
   const bool nearest = params_.nearest_to_origin;
   nearest_.clear();
-  auto add = [&](Slot& slot, const Vec3f& p) {
-    slot.sx += p.x();
-    slot.sy += p.y();
-    slot.sz += p.z();
-    ++slot.count;
-    if (nearest) {
-      const float d2 = p.squaredNorm();
-      if (d2 < nearest_[slot.voxel].d2) {
-        nearest_[slot.voxel] = Nearest{p, d2};
+  std::uint64_t keys[kKeyBlock];
+  for (std::size_t b = 0; b < in.size(); b += kKeyBlock) {
+    const std::size_t n = std::min(kKeyBlock, in.size() - b);
+    const Vec3f* block = in.data() + b;
+    detail::voxelKeys(block, n, inv_leaf_, keys);  // branch free: vectorises
+    std::size_t i = 0;
+    while (i < n) {
+      const std::uint64_t key = keys[i];
+      if (key == detail::kInvalidVoxelKey) {
+        ++skipped_;
+        ++i;
+        continue;
       }
-    }
-  };
-  for (const Vec3f& p : in) {
-    const auto key = detail::voxelKey(p, inv_leaf_);
-    if (!key) {
-      ++skipped_;
-      continue;
-    }
-    if (*key == last_key) {
-      add(slots_[last_slot], p);
-      continue;
-    }
-    last_key = *key;
-    std::size_t s = slotOf(*key, shift_);
-    while (true) {
-      Slot& slot = slots_[s];
-      if (slot.stamp != gen) {
-        const auto voxel = static_cast<std::uint32_t>(order_.size());
-        slot = Slot{*key, gen, 1, p.x(), p.y(), p.z(), voxel};
-        order_.push_back(static_cast<std::uint32_t>(s));
-        if (nearest) {
-          nearest_.push_back(Nearest{p, p.squaredNorm()});
+      if (key != last_key) {
+        last_key = key;
+        std::size_t s = slotOf(key, shift_);
+        while (true) {
+          Slot& slot = slots_[s];
+          if (slot.stamp != gen) {  // new voxel: its first point is the run's first point
+            const Vec3f& p = block[i];
+            const auto voxel = static_cast<std::uint32_t>(order_.size());
+            slot = Slot{key, gen, 1, p.x(), p.y(), p.z(), voxel};
+            order_.push_back(static_cast<std::uint32_t>(s));
+            if (nearest) {
+              nearest_.push_back(Nearest{p, p.squaredNorm()});
+            }
+            ++i;
+            if (order_.size() * 2 > slots_.size()) {  // keep the load factor <= 0.5
+              grow();
+              mask = slots_.size() - 1;
+              s = order_[voxel];
+            }
+            break;
+          }
+          if (slot.key == key) {
+            break;
+          }
+          s = (s + 1) & mask;
         }
         last_slot = s;
-        if (order_.size() * 2 > slots_.size()) {  // keep the load factor <= 0.5
-          grow();
-          mask = slots_.size() - 1;
-          last_slot = order_[voxel];
+      }
+      Slot& slot = slots_[last_slot];
+      float sx = slot.sx;
+      float sy = slot.sy;
+      float sz = slot.sz;
+      const std::size_t first = i;
+      for (; i < n && keys[i] == key; ++i) {
+        sx += block[i].x();
+        sy += block[i].y();
+        sz += block[i].z();
+      }
+      slot.sx = sx;
+      slot.sy = sy;
+      slot.sz = sz;
+      slot.count += static_cast<std::uint32_t>(i - first);
+      if (nearest) {
+        Nearest& best = nearest_[slot.voxel];
+        for (std::size_t j = first; j < i; ++j) {
+          const float d2 = block[j].squaredNorm();
+          if (d2 < best.d2) {
+            best = Nearest{block[j], d2};
+          }
         }
-        break;
       }
-      if (slot.key == *key) {
-        last_slot = s;
-        add(slot, p);
-        break;
-      }
-      s = (s + 1) & mask;
     }
   }
   const std::uint32_t min_points = params_.min_points;

@@ -168,6 +168,63 @@ TEST(VoxelGrid, SkipsAndCountsFarAndNonFinitePoints) {
   EXPECT_EQ(grid.skipped(), 4U);
 }
 
+// Values where the vectorised key pass and the scalar key of the oracle could part: voxel
+// boundaries (exact multiples of a binary leaf), -0, the +-2^20 index limit and its neighbours,
+// and a NaN or infinity in each coordinate, each value in each of the four SIMD lanes.
+TEST(VoxelGrid, BoundaryAndLimitValuesInEveryLaneMatchBruteForce) {
+  const float leaf = 0.25F;
+  const float limit = 1048576.0F * leaf;
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> values = {0.0F,
+                               -0.0F,
+                               limit,
+                               -limit,
+                               std::nextafter(limit, 0.0F),
+                               std::nextafter(-limit, 0.0F),
+                               std::nextafter(-limit, -inf),
+                               inf,
+                               -inf,
+                               nan,
+                               1e30F,
+                               -1e30F};
+  for (int k = -8; k <= 8; ++k) {
+    values.push_back(static_cast<float>(k) * leaf);
+    values.push_back(std::nextafter(static_cast<float>(k) * leaf, -inf));
+  }
+  std::vector<Vec3f> cloud;
+  for (std::size_t shift = 0; shift < 4; ++shift) {
+    for (std::size_t pad = 0; pad < shift; ++pad) {
+      cloud.emplace_back(0.1F, 0.1F, 0.1F);
+    }
+    for (const float v : values) {
+      cloud.emplace_back(v, 0.3F, -0.3F);
+      cloud.emplace_back(0.3F, v, -0.3F);
+      cloud.emplace_back(0.3F, -0.3F, v);
+      cloud.emplace_back(v, v, v);
+    }
+  }
+  const VoxelGridParams params{leaf, 1, false};
+  VoxelGrid grid(params);
+  std::vector<Vec3f> out;
+  grid.filter(cloud, out);
+  const std::vector<Vec3f> expected = voxelFilterBruteForce(cloud, params);
+  ASSERT_EQ(out.size(), expected.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(out[i], expected[i]) << "voxel " << i;  // same arithmetic: bit for bit
+  }
+  auto inside = [&](float v) {  // the grid's rule with inv_leaf = 4 (exact)
+    const float f = v * (1.0F / leaf);
+    return f >= -1048576.0F && f < 1048576.0F;
+  };
+  std::size_t skipped = 0;
+  for (const Vec3f& p : cloud) {
+    skipped += inside(p.x()) && inside(p.y()) && inside(p.z()) ? 0 : 1;
+  }
+  EXPECT_GT(skipped, 0U);
+  EXPECT_EQ(grid.skipped(), skipped);
+}
+
 TEST(VoxelGrid, ManyVoxelsGrowTheTable) {
   std::vector<Vec3f> cloud;
   for (int i = -60; i < 60; ++i) {

@@ -130,6 +130,7 @@ class CloudProcessor {
   VoxelGrid voxel_;
   GroundSurface surface_;
   std::vector<Eigen::AlignedBox3f> crop_boxes_;  // params_.crop_boxes_body in float
+  Eigen::AlignedBox3f crop_bounds_;              // the boxes' bounding box (empty: no box)
   std::vector<Point> scratch_;
   std::vector<Vec3f> body_points_;
   std::vector<Vec3f> voxel_points_;
