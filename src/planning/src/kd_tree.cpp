@@ -112,6 +112,20 @@ void PointKdTree::build(std::span<const Vec3f> points) {
   index_->tree.buildIndex();
 }
 
+void PointKdTree::build(std::span<const Vec3f> points, const Vec3f& centre, float radius) {
+  points_.clear();
+  const float r2 = radius * radius;
+  for (const Vec3f& p : points) {
+    if ((p - centre).squaredNorm() <= r2) {
+      points_.push_back(p);
+    }
+  }
+  if (!index_) {
+    index_ = std::make_unique<Index>(&points_, leaf_size_);
+  }
+  index_->tree.buildIndex();
+}
+
 NearestResult PointKdTree::nearest(const Vec3f& query, float max_distance) const {
   NearestResult r;
   if (points_.empty() || !index_ || !(max_distance > 0.0F)) {

@@ -216,8 +216,6 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
   rememberBlindZone(*at_stamp);
   updateVisitedTrail(*at_stamp);
   addClearancePlanes(*at_stamp);
-  tree_.build(processed_.points);
-
   auto now = history_.latest();
   PlanningInput input;
   input.obstacles = &tree_;
@@ -234,6 +232,13 @@ const PlanResult& LocalPlanner::onCloud(const PointCloud& raw) {
   }
   if (!trail_planning_.empty()) {
     input.visited = VisitedTrail{&trail_planning_, params_.visited_trail.radius_m};
+  }
+  // Only the points that can change the plan go into the tree (the motion-primitive planner's
+  // reach: the primitives' samples plus the near-collision buffer).
+  if (const auto ball = planner_->obstacleBall(input)) {
+    tree_.build(processed_.points, ball->centre.cast<float>(), static_cast<float>(ball->radius_m));
+  } else {
+    tree_.build(processed_.points);
   }
   planner_->plan(input, result_);
   plan_start_ = input.state;

@@ -45,6 +45,11 @@ PrimitiveEvaluation evaluateAt(float d, float cap, double a_g, const CostParams&
   return e;
 }
 
+bool sameStart(const PrimitiveStart& a, const PrimitiveStart& b) {
+  return a.position == b.position && a.velocity == b.velocity && a.acceleration == b.acceleration &&
+         a.heading_rad == b.heading_rad;
+}
+
 double angleBetween(const Vec3& a, const Vec3& b) {
   const double na = a.norm();
   const double nb = b.norm();
@@ -170,9 +175,9 @@ Vec3 MotionPrimitivePlanner::commandDirection(const Primitive& prim, const Primi
   return n > 1e-9 ? Vec3(d / n) : Vec3::Zero();
 }
 
-std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
-    const PrimitiveStart& start, const Vec3& goal, bool ground, const PointKdTree* tree,
-    PlanResult& out) const {
+std::optional<Primitive> MotionPrimitivePlanner::goalPrimitive(const PrimitiveStart& start,
+                                                               const Vec3& goal,
+                                                               bool ground) const {
   const PrimitiveParams& pp = ground ? ground_.params() : aerial_.params();
   Vec3 end = goal;
   Vec3 v0 = start.velocity;
@@ -184,7 +189,7 @@ std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
   }
   const double dist = (end - start.position).norm();
   constexpr double kMinGoalDistance = 0.2;  // closer goals are reached, not flown to [m]
-  if (!(dist > kMinGoalDistance && dist < pp.horizon_m) || !end.allFinite() || tree == nullptr) {
+  if (!(dist > kMinGoalDistance && dist < pp.horizon_m) || !end.allFinite()) {
     return std::nullopt;
   }
   // Coming to rest at the goal: twice the nominal time keeps the peak speed near the nominal.
@@ -198,6 +203,20 @@ std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
       angleDifference(std::atan2(prim.direction.y(), prim.direction.x()), start.heading_rad);
   prim.elevation_rad = std::asin(std::clamp(prim.direction.z(), -1.0, 1.0));
   prim.kind = PrimitiveKind::Regular;
+  return prim;
+}
+
+std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
+    const PrimitiveStart& start, const Vec3& goal, bool ground, const PointKdTree* tree,
+    PlanResult& out) const {
+  const PrimitiveParams& pp = ground ? ground_.params() : aerial_.params();
+  std::optional<Primitive> goal_prim =
+      tree != nullptr ? goalPrimitive(start, goal, ground) : std::nullopt;
+  if (!goal_prim) {
+    return std::nullopt;
+  }
+  Primitive& prim = *goal_prim;
+  const double duration = prim.trajectory.duration;
   prim.feasible = isFeasible(prim.trajectory, pp.limits, pp.samples);
   if (!prim.feasible) {
     return std::nullopt;
@@ -223,6 +242,47 @@ std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
   return static_cast<std::uint32_t>(out.primitives.primitives.size() - 1);
 }
 
+std::optional<ObstacleBall> MotionPrimitivePlanner::obstacleBall(const PlanningInput& input) {
+  const bool aerial = input.mode == MobilityMode::Aerial;
+  const PrimitiveGenerator& generator = aerial ? aerial_ : ground_;
+  const PrimitiveStart start = startInPlanningFrame(input.state, input.frame);
+  generator.generate(start, input.mode, prepared_);
+  prepared_start_ = start;
+  prepared_mode_ = input.mode;
+  has_prepared_ = true;
+  // plan() queries the nearest point within the near-collision buffer of: every sample, the
+  // command line (unit direction, check_command_m long) and the goal primitive's samples. The
+  // start's own queries (escape, free ball) are exact for any ball holding all of those: a
+  // point outside lies beyond the buffer of every sample, which is all the free ball decides.
+  const Vec3f start_f = start.position.cast<float>();
+  float reach2 = 0.0F;
+  for (const Vec3f& q : prepared_.samples) {
+    reach2 = std::max(reach2, (q - start_f).squaredNorm());
+  }
+  double reach = std::sqrt(static_cast<double>(reach2));
+  if (params_.target.check_command_m > 0.0) {
+    reach = std::max(reach, params_.target.check_command_m);
+  }
+  if (params_.goal_primitive && input.goal.frame == Frame::Odometry) {
+    const Vec3 goal = goalInPlanningFrame(input.goal, input.state, input.frame);
+    if (const auto prim = goalPrimitive(start, goal, !aerial)) {
+      const std::uint32_t n = prepared_.samples_per_primitive;
+      for (std::uint32_t k = 0; k < n; ++k) {
+        const double t =
+            prim->trajectory.duration * static_cast<double>(k + 1) / static_cast<double>(n);
+        reach = std::max(reach, (prim->trajectory.position(t) - start.position).norm());
+      }
+    }
+  }
+  if (!std::isfinite(reach)) {
+    return std::nullopt;
+  }
+  // The queries' bound is the buffer * 1.0001; the margin covers float round-off.
+  constexpr double kBallMargin = 1e-2;
+  return ObstacleBall{start.position,
+                      reach + params_.cost.near_collision_buffer_m * 1.0001 + kBallMargin};
+}
+
 void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const bool aerial = input.mode == MobilityMode::Aerial;
   const PrimitiveGenerator& generator = aerial ? aerial_ : ground_;
@@ -230,7 +290,12 @@ void MotionPrimitivePlanner::plan(const PlanningInput& input, PlanResult& out) {
   const CostParams& cp = params_.cost;
 
   const PrimitiveStart start = startInPlanningFrame(input.state, input.frame);
-  generator.generate(start, input.mode, out.primitives);
+  if (has_prepared_ && prepared_mode_ == input.mode && sameStart(prepared_start_, start)) {
+    std::swap(out.primitives, prepared_);  // generated by obstacleBall() for this input
+  } else {
+    generator.generate(start, input.mode, out.primitives);
+  }
+  has_prepared_ = false;
   const Vec3 goal = goalInPlanningFrame(input.goal, input.state, input.frame);
   const Vec3 to_goal = goal - start.position;
 

@@ -78,6 +78,41 @@ TEST(KdTree, EmptyAndRebuild) {
   EXPECT_FALSE(tree.nearest(Vec3f::Zero(), 0.0F).found);
 }
 
+// build(points, centre, radius) indexes exactly the points within the ball (in input order),
+// and its nearest() is brute force over them.
+TEST(KdTree, BuildWithinABallKeepsThePointsInsideIt) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(-5.0F, 5.0F);
+  std::vector<Vec3f> pts;
+  for (int i = 0; i < 4000; ++i) {
+    pts.emplace_back(u(rng), u(rng), u(rng));
+  }
+  pts.emplace_back(3.0F, 0.0F, 0.0F);  // on the sphere: kept
+  const Vec3f centre(1.0F, 0.0F, 0.0F);
+  PointKdTree tree;
+  tree.build(pts, centre, 2.0F);
+  std::vector<Vec3f> inside;
+  for (const Vec3f& p : pts) {
+    if ((p - centre).squaredNorm() <= 4.0F) {
+      inside.push_back(p);
+    }
+  }
+  ASSERT_GT(inside.size(), 100U);
+  EXPECT_EQ(tree.points(), inside);
+  for (int q = 0; q < 200; ++q) {
+    const Vec3f query(u(rng), u(rng), u(rng));
+    const NearestResult a = tree.nearest(query, 1.5F);
+    const NearestResult b = bruteForceNearest(inside, query, 1.5F);
+    ASSERT_EQ(a.found, b.found) << q;
+    if (a.found) {
+      EXPECT_NEAR(a.distance, b.distance, 1e-5F) << q;
+    }
+  }
+  tree.build(pts, centre, 0.0F);
+  EXPECT_TRUE(tree.points().empty() || tree.points().size() == 1U);
+  EXPECT_FALSE(tree.nearest(Vec3f(10.0F, 10.0F, 10.0F), 1.0F).found);
+}
+
 TEST(KdTree, DuplicatePointsAndMove) {
   std::vector<Vec3f> pts(1000, Vec3f(1, 1, 1));
   PointKdTree tree;

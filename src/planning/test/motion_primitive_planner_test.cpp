@@ -281,6 +281,75 @@ TEST(MotionPrimitivePlanner, EvaluationsMatchBruteForceOverEverySample) {
   EXPECT_GT(compared, 1000);
 }
 
+// LocalPlanner indexes only the points inside obstacleBall(): the plan must be the same as on
+// every point, for ground and aerial fans from moving starts, wall following and point goals
+// (near ones take the goal primitive), with and without the command-line check.
+TEST(MotionPrimitivePlanner, ObstacleBallLeavesThePlanUnchanged) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  int restricted = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto mode = trial % 2 == 0 ? MobilityMode::Ground : MobilityMode::Aerial;
+    State s = stateAt(0.0, 1.0, -2.0, 0.37 * trial, 0.4 * (trial % 4));
+    s.velocity.z() = mode == MobilityMode::Aerial ? 0.1 * (trial % 3 - 1) : 0.0;
+    MotionPrimitivePlannerParams params = MotionPrimitivePlannerParams::defaults();
+    params.goal_primitive = trial % 3 != 0;
+    params.target.check_command_m = trial % 4 == 1 ? 2.5 : 0.0;
+    params.cost.escape_inside_buffer = trial % 5 == 0;
+    const Goal goal = trial % 3 == 0   ? Goal::wallFollowing()
+                      : trial % 3 == 1 ? Goal::inOdometry(s.position + Vec3(0.8, -0.5, 0.2))
+                                       : Goal::inOdometry(s.position + Vec3(-9.0, 4.0, 0.0));
+    // Walls of a room 2-7 m across around the start, plus scattered points (some very close).
+    const float half = 1.0F + 2.5F * static_cast<float>(trial % 5) / 4.0F;
+    std::vector<Vec3f> pts;
+    for (int i = 0; i < 3000; ++i) {
+      Vec3f p(half * u(rng), half * u(rng), 1.5F * u(rng));
+      p[i % 2] = (i % 4 < 2 ? half : -half) + 0.02F * u(rng);
+      pts.push_back(s.position.cast<float>() + p);
+    }
+    for (int i = 0; i < 40 * (trial % 3); ++i) {
+      pts.push_back(s.position.cast<float>() + Vec3f(2.0F * u(rng), 2.0F * u(rng), 0.5F * u(rng)));
+    }
+    PlanningInput in;
+    in.state = s;
+    in.mode = mode;
+    in.goal = goal;
+    PointKdTree full;
+    full.build(pts);
+    in.obstacles = &full;
+    MotionPrimitivePlanner reference(params);
+    PlanResult a;
+    reference.plan(in, a);
+
+    MotionPrimitivePlanner planner(params);
+    const auto ball = planner.obstacleBall(in);
+    ASSERT_TRUE(ball.has_value());
+    PointKdTree near;
+    near.build(pts, ball->centre.cast<float>(), static_cast<float>(ball->radius_m));
+    restricted += near.size() < full.size() ? 1 : 0;
+    in.obstacles = &near;
+    PlanResult b;
+    planner.plan(in, b);
+
+    ASSERT_EQ(a.status, b.status) << trial;
+    ASSERT_EQ(a.selected, b.selected) << trial;
+    EXPECT_EQ(a.reason, b.reason) << trial;
+    EXPECT_EQ(a.target.position, b.target.position) << trial;
+    EXPECT_EQ(a.target.velocity, b.target.velocity) << trial;
+    EXPECT_EQ(a.target.yaw, b.target.yaw) << trial;
+    ASSERT_EQ(a.evaluations.size(), b.evaluations.size()) << trial;
+    ASSERT_EQ(a.primitives.samples, b.primitives.samples) << trial;
+    for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
+      EXPECT_EQ(a.evaluations[i].classification, b.evaluations[i].classification)
+          << trial << " " << i;
+      EXPECT_EQ(a.evaluations[i].min_distance_m, b.evaluations[i].min_distance_m)
+          << trial << " " << i;
+      EXPECT_EQ(a.evaluations[i].cost, b.evaluations[i].cost) << trial << " " << i;
+    }
+  }
+  EXPECT_GT(restricted, 20);  // the ball left points out in most rooms
+}
+
 TEST(MotionPrimitivePlanner, DeterministicForTheSameInput) {
   const auto cloud = scanFrom(tunnel(2.0), stateAt(0, 0, 0.3, 0.2));
   auto run = [&] {

@@ -34,6 +34,8 @@ class PointKdTree {
 
   /// Copies the points and builds the tree. Non-finite points must have been removed.
   void build(std::span<const Vec3f> points);
+  /// As build(), with only the points within `radius` [m] of `centre` (same frame as the points).
+  void build(std::span<const Vec3f> points, const Vec3f& centre, float radius);
 
   /// Nearest point closer than `max_distance` [m]; found = false otherwise (or when empty).
   [[nodiscard]] NearestResult nearest(const Vec3f& query,

@@ -106,6 +106,8 @@ class LocalPlanner {
   /// True when command() tracks the last cycle's primitive rather than returning its target.
   [[nodiscard]] bool tracking() const;
   [[nodiscard]] const ProcessedCloud& processedCloud() const { return processed_; }
+  /// The last cycle's KD-tree: the processed cloud's points inside the planner's obstacleBall()
+  /// (all of them for a planner without one).
   [[nodiscard]] const PointKdTree& obstacles() const { return tree_; }
   [[nodiscard]] const Goal& goal() const { return goal_; }
   [[nodiscard]] MobilityMode mobilityMode() const { return mode_; }

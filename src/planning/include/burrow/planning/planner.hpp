@@ -32,7 +32,9 @@ struct VisitedTrail {
 
 /// Everything one planning cycle sees. All geometry is in `frame` (the planning frame).
 struct PlanningInput {
-  const PointKdTree* obstacles{nullptr};  ///< processed cloud in the planning frame
+  /// Processed cloud in the planning frame; from LocalPlanner, only its points inside the
+  /// planner's obstacleBall() when the planner has one.
+  const PointKdTree* obstacles{nullptr};
   Frame frame{Frame::Odometry};           ///< Odometry or GravityAlignedBody
   State state{};      ///< current state in the odometry frame (planners convert to `frame`)
   Goal goal{};        ///< goal in the odometry or gravity-aligned body frame
@@ -67,6 +69,12 @@ struct PlanResult {
   std::string reason;  ///< why Waiting/Stuck; when Running empty, or what a special command does
 };
 
+/// A ball in the planning frame.
+struct ObstacleBall {
+  Vec3 centre{Vec3::Zero()};  ///< [m]
+  double radius_m{0.0};       ///< [m]
+};
+
 /// A local planner strategy. Implementations are deterministic and hold scratch memory, so one
 /// instance must not plan from two threads at once.
 class Planner {
@@ -75,6 +83,13 @@ class Planner {
   [[nodiscard]] virtual std::string_view name() const = 0;
   /// Plans one cycle; `out` is overwritten (its memory is reused).
   virtual void plan(const PlanningInput& input, PlanResult& out) = 0;
+  /// The ball outside which no obstacle point can change what plan() returns for `input`, or
+  /// nullopt (the default) when any point may matter. LocalPlanner calls it before building the
+  /// cycle's KD-tree and indexes only the points inside; `input.obstacles` is not read.
+  [[nodiscard]] virtual std::optional<ObstacleBall> obstacleBall(const PlanningInput& input) {
+    static_cast<void>(input);
+    return std::nullopt;
+  }
 };
 
 /// Goal position in the planning frame, from a goal in the odometry or gravity-aligned body frame.
