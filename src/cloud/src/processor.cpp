@@ -65,9 +65,13 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
   scratch_.clear();
   body_points_.clear();
   body_points_.reserve(raw.points.size());
+  // Almost every point misses the boxes' bounding box, which spares the per-box tests.
+  auto cropped = [&](const Vec3f& p_body) {
+    return crop && crop_bounds_.contains(p_body) && insideAny(crop_boxes_, p_body);
+  };
   auto toBody = [&](const Point& p) {
     const Vec3f p_body = r_bs * p.xyz() + t_bs;
-    if (!(crop && insideAny(crop_boxes_, p_body))) {
+    if (!cropped(p_body)) {
       body_points_.push_back(p_body);
     }
   };
@@ -91,8 +95,8 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
       scratch_.push_back(p);
     }
   } else {
-    // Branch free but for the crop boxes' bounding box, which almost every point misses: each
-    // point is written, and the output index advances by whether it is kept.
+    // Branch free but for the crop test: each point is written, and the output index advances
+    // by whether it is kept.
     const bool drop_invalid = params_.drop_invalid;
     const bool range_filter = params_.range_filter;
     body_points_.resize(raw.points.size());
@@ -104,11 +108,10 @@ void CloudProcessor::process(const PointCloud& raw, const State& state_at_stamp,
       const bool ok = !drop_invalid || (finitePoint(p) & (r2 >= eps2));
       const bool near = ok & (!range_filter || ((r2 >= min2) & (r2 <= max2)));  // NaN fails
       const Vec3f p_body = r_bs * p.xyz() + t_bs;
-      const bool cropped = crop && crop_bounds_.contains(p_body) && insideAny(crop_boxes_, p_body);
       out_body[kept] = p_body;
       valid += ok ? 1U : 0U;
       in_range += near ? 1U : 0U;
-      kept += near & !cropped ? 1U : 0U;
+      kept += near & !cropped(p_body) ? 1U : 0U;
     }
     body_points_.resize(kept);
     counts.valid = valid;

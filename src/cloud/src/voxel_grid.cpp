@@ -79,7 +79,7 @@ void VoxelGrid::filter(const std::vector<Vec3f>& in, std::vector<Vec3f>& out) {
   for (std::size_t b = 0; b < in.size(); b += kKeyBlock) {
     const std::size_t n = std::min(kKeyBlock, in.size() - b);
     const Vec3f* block = in.data() + b;
-    detail::voxelKeys(block, n, inv_leaf_, keys);  // branch free: vectorises
+    detail::voxelKeys(block, n, inv_leaf_, keys);  // four at a time with SSE2
     std::size_t i = 0;
     while (i < n) {
       const std::uint64_t key = keys[i];

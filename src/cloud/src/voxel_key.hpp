@@ -25,10 +25,9 @@ inline std::int32_t floorToInt(float v) {
   return i - static_cast<std::int32_t>(v < static_cast<float>(i));
 }
 
-// Packs floor(p / leaf) into 63 bits, or kInvalidVoxelKey for NaN/Inf and out-of-range indices.
-// Branch free (selects, no early return) so that a loop over points vectorises; the comparisons
-// are written so that NaN fails them, and a failed point is converted as 0 (no out-of-range
-// float-to-int conversion).
+// Packs floor(p / leaf) into 63 bits, or kInvalidVoxelKey for NaN/Inf and out-of-range indices:
+// the scalar definition voxelKeys() follows lane by lane. The comparisons are written so that NaN
+// fails them, and a failed point is converted as 0 (no out-of-range float-to-int conversion).
 inline std::uint64_t voxelKeyOrInvalid(const Vec3f& p, float inv_leaf) {
   float fx = p.x() * inv_leaf;
   float fy = p.y() * inv_leaf;

@@ -216,7 +216,6 @@ std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
     return std::nullopt;
   }
   Primitive& prim = *goal_prim;
-  const double duration = prim.trajectory.duration;
   prim.feasible = isFeasible(prim.trajectory, pp.limits, pp.samples);
   if (!prim.feasible) {
     return std::nullopt;
@@ -227,8 +226,8 @@ std::optional<std::uint32_t> MotionPrimitivePlanner::appendGoalPrimitive(
   const std::uint32_t n = out.primitives.samples_per_primitive;
   const std::size_t first = out.primitives.samples.size();
   for (std::uint32_t k = 0; k < n; ++k) {
-    const double t = duration * static_cast<double>(k + 1) / static_cast<double>(n);
-    out.primitives.samples.push_back(prim.trajectory.position(t).cast<float>());
+    out.primitives.samples.push_back(
+        prim.trajectory.position(sampleTime(prim.trajectory.duration, k, n)).cast<float>());
   }
   float d = cap;
   for (std::uint32_t k = 0; k < n && !tree->empty(); ++k) {
@@ -268,9 +267,8 @@ std::optional<ObstacleBall> MotionPrimitivePlanner::obstacleBall(const PlanningI
     if (const auto prim = goalPrimitive(start, goal, !aerial)) {
       const std::uint32_t n = prepared_.samples_per_primitive;
       for (std::uint32_t k = 0; k < n; ++k) {
-        const double t =
-            prim->trajectory.duration * static_cast<double>(k + 1) / static_cast<double>(n);
-        reach = std::max(reach, (prim->trajectory.position(t) - start.position).norm());
+        const Vec3 q = prim->trajectory.position(sampleTime(prim->trajectory.duration, k, n));
+        reach = std::max(reach, (q - start.position).norm());
       }
     }
   }

@@ -44,10 +44,6 @@ double checkTime(double duration, std::uint32_t k, std::uint32_t count) {
   return duration * static_cast<double>(k) / static_cast<double>(count - 1);
 }
 
-double sampleTime(double duration, std::uint32_t k, std::uint32_t count) {
-  return duration * static_cast<double>(k + 1) / static_cast<double>(count);
-}
-
 // MotionLimits in the squared form the per-sample check uses.
 struct CheckLimits {
   explicit CheckLimits(const MotionLimits& limits)

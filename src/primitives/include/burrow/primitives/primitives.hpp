@@ -155,6 +155,12 @@ class PrimitiveGenerator {
   std::vector<double> unit_acceleration_;
 };
 
+/// Time [s] of sample k (0-based) of `count` along a primitive of `duration` [s]: the
+/// collision samples lie at t = duration / count, 2 duration / count, ..., duration.
+inline double sampleTime(double duration, std::uint32_t k, std::uint32_t count) {
+  return duration * static_cast<double>(k + 1) / static_cast<double>(count);
+}
+
 /// Checks a trajectory against limits at `samples` evenly spaced times including t = 0 and
 /// t = duration (at least 2): speed <= kFeasibilitySpeedTolerance * max_speed,
 /// |acceleration| <= max_acceleration, |vz| <= kFeasibilitySpeedTolerance * max_vertical_speed,
