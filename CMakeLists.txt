@@ -38,7 +38,7 @@ if(BURROW_BUILD_TESTS)
 endif()
 
 # Modules in dependency order: core <- algorithms <- sim/config <- apps/ros.
-set(BURROW_MODULES core cloud io primitives planning mapping mobility navigation terrain vehicle estimation exploration mission control sim meshing scenario config)
+set(BURROW_MODULES core cloud io primitives planning mapping mobility navigation terrain vehicle estimation exploration mission control sysid sim meshing scenario config)
 # Developers may build a subset, e.g. -DBURROW_ONLY_MODULES="core;cloud" (empty: all).
 set(BURROW_ONLY_MODULES "" CACHE STRING "Build only these modules (semicolon list); empty builds all")
 foreach(module IN LISTS BURROW_MODULES)
@@ -80,6 +80,9 @@ if(TARGET burrow::terrain_report OR TARGET burrow::scenario)
 endif()
 if(TARGET burrow::mapping)
   string(APPEND BURROW_EXTRA_DEPENDENCIES "find_dependency(octomap)\n")
+endif()
+if(TARGET burrow::sysid)
+  string(APPEND BURROW_EXTRA_DEPENDENCIES "find_dependency(NLopt)\n")
 endif()
 configure_package_config_file(cmake/burrowConfig.cmake.in
   ${PROJECT_BINARY_DIR}/burrowConfig.cmake

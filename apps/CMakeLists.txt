@@ -34,6 +34,13 @@ if(TARGET burrow::estimation AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/burrow/estim
   target_link_libraries(burrow PRIVATE burrow::estimation PkgConfig::CAIRO)
   target_compile_definitions(burrow PRIVATE BURROW_HAS_ESTIMATION=1)
 endif()
+if(TARGET burrow::sysid AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/burrow/sysid_command.cpp)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  target_sources(burrow PRIVATE burrow/sysid_command.cpp)
+  target_link_libraries(burrow PRIVATE burrow::sysid PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+  target_compile_definitions(burrow PRIVATE BURROW_HAS_SYSID=1)
+endif()
 # `burrow replay` and `burrow sim --record` need the ROS adapter's simulator side (librosbag, the
 # bag recorder); only when it is built.
 if(TARGET burrow::ros_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/burrow/replay_command.cpp)

@@ -13,6 +13,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   # bench_vehicle's Bullet prototype (docs/vehicle.md "Engine choice")
   libbullet-dev
+  # burrow::sysid's gain search (derivative-free optimisers; the C API)
+  libnlopt-dev
   # the ctest labelled slurm starts a one-node Slurm cluster on localhost (docs/scaling.md)
   slurm-wlm munge
   # the report's browser test (ctest -L browser): headless Chromium, driven from Python over

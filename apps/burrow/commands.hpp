@@ -28,6 +28,9 @@ void registerMergeCommand(CLI::App& app, Action& action);
 #ifdef BURROW_HAS_ESTIMATION
 void registerEstimateCommand(CLI::App& app, Action& action);
 #endif
+#ifdef BURROW_HAS_SYSID
+void registerSysidCommand(CLI::App& app, Action& action);
+#endif
 #ifdef BURROW_HAS_ROS
 void registerReplayCommand(CLI::App& app, Action& action);
 #endif

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
 #ifdef BURROW_HAS_ESTIMATION
   burrow::apps::registerEstimateCommand(app, action);
 #endif
+#ifdef BURROW_HAS_SYSID
+  burrow::apps::registerSysidCommand(app, action);
+#endif
 #ifdef BURROW_HAS_ROS
   burrow::apps::registerReplayCommand(app, action);
 #endif

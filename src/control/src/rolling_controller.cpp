@@ -192,6 +192,19 @@ RollingCommand RollingController::update(const PositionTarget& target,
                    -params_.velocity_integral_limit_mps2, params_.velocity_integral_limit_mps2);
   }
 
+  RollingCommand c = pitchAndMix(r, pitch, pitch_rate, pitch_sp, m_z, dt);
+  c.status = status;
+  c.speed_setpoint_mps = speed_sp;
+  c.acceleration_mps2 = thrust * std::sin(pitch_sp) / vehicle_.mass_kg;
+  c.yaw_setpoint_rad = yaw_sp;
+  c.pitch_limited = pitch_limited;
+  return c;
+}
+
+RollingCommand RollingController::pitchAndMix(const Mat3& r, double pitch, double pitch_rate,
+                                              double pitch_sp, double m_z, double dt) {
+  const double thrust =
+      params_.thrust_fraction_of_weight * vehicle_.mass_kg * vehicle_.gravity_mps2;
   // Pitch PID: ^b M_y = J_y (k_p e + k_d (-theta') + k_I chi_2).
   const double e_pitch = angleDifference(pitch_sp, pitch);
   const double m_y =
@@ -201,15 +214,10 @@ RollingCommand RollingController::update(const PositionTarget& target,
   const Vec3 m_body_yaw = r.transpose() * Vec3(0.0, 0.0, m_z);
 
   RollingCommand c;
-  c.status = status;
-  c.speed_setpoint_mps = speed_sp;
-  c.acceleration_mps2 = thrust * std::sin(pitch_sp) / vehicle_.mass_kg;
-  c.yaw_setpoint_rad = yaw_sp;
   c.pitch_setpoint_rad = pitch_sp;
   c.pitch_rad = pitch;
   c.collective_thrust_n = thrust;
   c.moment_nm = Vec3(m_body_yaw.x(), m_y + m_body_yaw.y(), m_body_yaw.z());
-  c.pitch_limited = pitch_limited;
   c.allocation = allocator_.allocate(
       vehicle::Wrench(thrust, c.moment_nm.x(), c.moment_nm.y(), c.moment_nm.z()));
   c.rotor_speed_radps = c.allocation.speed_radps;
@@ -218,6 +226,48 @@ RollingCommand RollingController::update(const PositionTarget& target,
         std::clamp(pitch_integral_ + params_.pitch_i_gain_per_s3 * e_pitch * dt,
                    -params_.pitch_integral_limit_radps2, params_.pitch_integral_limit_radps2);
   }
+  return c;
+}
+
+RollingCommand RollingController::updatePitch(double pitch_setpoint_rad,
+                                              const vehicle::RigidBodyState& state, double dt_s) {
+  const bool state_ok = state.position_m.allFinite() && state.velocity_mps.allFinite() &&
+                        state.attitude.coeffs().allFinite() && state.attitude.norm() > 1e-9 &&
+                        state.angular_velocity_radps.allFinite();
+  if (!state_ok) {
+    reset();
+    return idle(RollingStatus::NonFiniteState);
+  }
+  const Mat3 r = state.attitude.normalized().toRotationMatrix();
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const Vec3 heading(std::cos(yaw), std::sin(yaw), 0.0);
+  const Vec3 b3 = r.col(2);
+  const double pitch = std::atan2(b3.dot(heading), b3.z());
+  const double yaw_rate = (r * state.angular_velocity_radps).z();
+  RollingStatus status = RollingStatus::Ok;
+  double pitch_sp = pitch_setpoint_rad;
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
+    status = RollingStatus::BadTimeStep;
+  } else if (!std::isfinite(pitch_setpoint_rad)) {
+    status = RollingStatus::NonFiniteTarget;
+  }
+  if (status != RollingStatus::Ok) {
+    pitch_sp = 0.0;
+  }
+  const bool pitch_limited = std::abs(pitch_sp) > params_.max_pitch_rad;
+  pitch_sp = std::clamp(pitch_sp, -params_.max_pitch_rad, params_.max_pitch_rad);
+  if (!have_yaw_setpoint_) {
+    yaw_setpoint_ = yaw;
+    have_yaw_setpoint_ = true;
+  }
+  const double m_z = vehicle_.inertia_kgm2.z() *
+                     (params_.yaw_p_gain_per_s2 * angleDifference(yaw_setpoint_, yaw) -
+                      params_.yaw_d_gain_per_s * yaw_rate);
+  RollingCommand c = pitchAndMix(r, pitch, state.angular_velocity_radps.y(), pitch_sp, m_z,
+                                 status == RollingStatus::BadTimeStep ? 0.0 : dt_s);
+  c.status = status;
+  c.yaw_setpoint_rad = yaw_setpoint_;
+  c.pitch_limited = pitch_limited;
   return c;
 }
 

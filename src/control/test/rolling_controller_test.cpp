@@ -270,6 +270,40 @@ TEST(RollingController, NonFiniteTargetStopsAndRecovers) {
   EXPECT_NEAR(loop.forwardSpeed(), 0.5, 0.02);
 }
 
+TEST(RollingController, PitchLoopAloneOnAStandReachesTheSetpoint) {
+  // The first test of the tuning procedure (§3.5.2): held steady, pitch commanded.
+  vehicle::RigidBody body{vehicle::MultirotorParams{}, vehicle::RigidBodyOptions{}};
+  RollingController controller(body.params());
+  vehicle::RigidBodyState s;
+  s.position_m = Vec3(0.0, 0.0, 1.0);
+  body.reset(s);
+  RollingCommand c;
+  for (int i = 0; i < 6000; ++i) {
+    c = controller.updatePitch(0.2, body.state(), kDt);
+    body.setRotorCommands(c.rotor_speed_radps);
+    body.step(kDt);
+    vehicle::RigidBodyState held = body.state();
+    held.position_m = s.position_m;
+    held.velocity_mps.setZero();
+    body.reset(held);
+  }
+  EXPECT_EQ(c.status, RollingStatus::Ok);
+  // The integrator's slow pole (near -k_I / k_p) leaves a tail of a few mrad after 6 s.
+  EXPECT_NEAR(c.pitch_rad, 0.2, 5e-3);
+  EXPECT_DOUBLE_EQ(c.pitch_setpoint_rad, 0.2);
+  EXPECT_NEAR(body.state().toState().yaw, 0.0, 1e-3);  // heading held
+  EXPECT_NEAR(c.collective_thrust_n, 0.5 * 2.5 * 9.81, 1e-9);
+  // Beyond the limit the setpoint is cut and says so; NaN commands level pitch.
+  c = controller.updatePitch(2.0, body.state(), kDt);
+  EXPECT_TRUE(c.pitch_limited);
+  EXPECT_DOUBLE_EQ(c.pitch_setpoint_rad, RollingControllerParams{}.max_pitch_rad);
+  c = controller.updatePitch(kNaN, body.state(), kDt);
+  EXPECT_EQ(c.status, RollingStatus::NonFiniteTarget);
+  EXPECT_DOUBLE_EQ(c.pitch_setpoint_rad, 0.0);
+  c = controller.updatePitch(0.1, body.state(), 0.0);
+  EXPECT_EQ(c.status, RollingStatus::BadTimeStep);
+}
+
 TEST(RollingControllerParams, BadGainsNameTheField) {
   const auto expectField = [](RollingControllerParams p, const std::string& field) {
     try {

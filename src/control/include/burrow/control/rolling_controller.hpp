@@ -94,6 +94,15 @@ class RollingController {
                                       const vehicle::RigidBodyState& state, double dt_s,
                                       double feed_forward_speed_mps = 0.0);
 
+  /// The pitch loop alone, for the first test of the thesis's tuning procedure (§3.5.2: the
+  /// vehicle held steady, pitch commanded forward and back): the pitch PID towards
+  /// `pitch_setpoint_rad` [rad] (clamped to max_pitch_rad), the rolling collective, and the yaw
+  /// PD holding the heading of the first call since reset(). The velocity loop does not run.
+  /// A non-finite setpoint or bad `dt_s` commands level pitch (NonFiniteTarget / BadTimeStep);
+  /// a non-finite state idles the rotors as update() does.
+  [[nodiscard]] RollingCommand updatePitch(double pitch_setpoint_rad,
+                                           const vehicle::RigidBodyState& state, double dt_s);
+
   [[nodiscard]] const RollingControllerParams& params() const { return params_; }
   /// k_I chi_1 [m/s^2] and k_I chi_2 [rad/s^2].
   [[nodiscard]] double velocityIntegral() const { return velocity_integral_; }
@@ -101,6 +110,10 @@ class RollingController {
 
  private:
   RollingCommand idle(RollingStatus status) const;
+  /// Pitch PID, the yaw moment `m_z` [N m] rotated into the body, the mixer and the pitch
+  /// integrator (with `dt` [s]).
+  RollingCommand pitchAndMix(const Mat3& r, double pitch, double pitch_rate, double pitch_sp,
+                             double m_z, double dt);
 
   vehicle::MultirotorParams vehicle_;
   RollingControllerParams params_;
