@@ -316,6 +316,7 @@ nlohmann::json metricsJson(const sysid::StepResult& r) {
   j["settled"] = r.metrics.settled;
   j["steady_state_error"] = num(r.metrics.steady_state_error);
   j["itae"] = num(r.itae);
+  j["late_rms_error"] = num(r.late_rms_error);
   j["max_abs_pitch_rad"] = num(r.max_abs_pitch_rad);
   if (std::isfinite(r.distance_m)) {
     j["distance_m"] = r.distance_m;
@@ -327,15 +328,18 @@ std::string fmtOrDash(double v, const char* spec) {
   return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string("–");
 }
 
-std::string metricsRow(const std::string& label, const sysid::StepResult& r) {
+std::string metricsRow(const std::string& label, const sysid::StepResult& r,
+                       const std::string& verdict = "") {
   if (!r.completed) {
-    return fmt::format("| {} | {} | failed: {} | | | | |\n", r.test.name, label, r.failure);
+    return fmt::format("| {} | {} | failed: {} | | | | | | {} |\n", r.test.name, label, r.failure,
+                       verdict);
   }
   const auto& m = r.metrics;
-  return fmt::format("| {} | {} | {} s | {} % | {} | {} | {} |\n", r.test.name, label,
+  return fmt::format("| {} | {} | {} s | {} % | {} | {} | {} | {} | {} |\n", r.test.name, label,
                      fmtOrDash(m.rise_time_s, "{:.3f}"), fmtOrDash(100.0 * m.overshoot, "{:.1f}"),
                      m.settled ? fmtOrDash(m.settling_time_s, "{:.3f}") + " s" : "not settled",
-                     fmtOrDash(m.steady_state_error, "{:.4f}"), fmtOrDash(r.itae, "{:.4f}"));
+                     fmtOrDash(m.steady_state_error, "{:.4f}"),
+                     fmtOrDash(r.late_rms_error, "{:.4f}"), fmtOrDash(r.itae, "{:.4f}"), verdict);
 }
 
 std::string specText(const sysid::StepSpec& s) {
@@ -351,6 +355,9 @@ std::string specText(const sysid::StepSpec& s) {
   }
   if (s.max_steady_state_error > 0.0) {
     parts.push_back(fmt::format("steady-state error ≤ {:g}", s.max_steady_state_error));
+  }
+  if (s.max_late_rms_error > 0.0) {
+    parts.push_back(fmt::format("late RMS error ≤ {:g}", s.max_late_rms_error));
   }
   std::string out;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -442,7 +449,7 @@ int runSysid(const SysidOptions& o) {
   const control::RollingControllerParams hand_tuned;
   if (o.steps && !o.search) {
     md += "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
-          "| steady-state error | ITAE |\n|---|---|---|---|---|---|---|\n";
+          "| steady-state error | late RMS error | ITAE | |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const sysid::StepTest& t : sysid::tuningProcedure()) {
       const sysid::StepResult r = sysid::runStepTest(t, hand_tuned);
       md += metricsRow("default", r);
@@ -459,15 +466,14 @@ int runSysid(const SysidOptions& o) {
     const sysid::GainSearchResult r = sysid::searchGains(hand_tuned, stages, so);
     md += fmt::format(
         "## Gain search\n\nNelder-Mead (nlopt) on the log-gains, each within ×/÷ {:g} of its "
-        "start, at most {} evaluations per stage; cost = Σ ITAE + {:g} × Σ relative spec "
-        "excesses. Stages in the thesis's order, each with the earlier stages' gains.\n\n",
-        so.range_factor, so.max_evaluations_per_stage, so.violation_weight);
-    md += "| stage | spec | gains (start → found) | cost | spec met | evaluations |\n"
+        "start, at most {} evaluations per stage; cost J = Σ ITAE + {:g} × Σ relative spec "
+        "excesses + {:g} × |Δ log gains|². Stages in the thesis's order, each starting from the "
+        "earlier stages' found gains.\n\n",
+        so.range_factor, so.max_evaluations_per_stage, so.violation_weight, so.regularisation);
+    md += "| stage | specs | gains (start → found) | J | spec met | evaluations |\n"
           "|---|---|---|---|---|---|\n";
-    std::string table = "| test | gains | rise | overshoot | settling (2 %) | steady-state error | "
-                        "ITAE |\n|---|---|---|---|---|---|---|\n";
-    std::string sets;
-    for (const sysid::StageResult& s : r.stages) {
+    for (std::size_t k = 0; k < r.stages.size(); ++k) {
+      const sysid::StageResult& s = r.stages[k];
       std::string gains;
       nlohmann::json js;
       js["stage"] = std::string(sysid::toString(s.kind));
@@ -477,28 +483,45 @@ int runSysid(const SysidOptions& o) {
         js["before"][s.gain_names[i]] = s.before[i];
         js["after"][s.gain_names[i]] = s.after[i];
       }
+      std::string specs;
+      for (std::size_t i = 0; i < stages[k].tests.size(); ++i) {
+        specs += fmt::format("{}{}: {}", i ? "; " : "", stages[k].tests[i].test.name,
+                             specText(stages[k].tests[i].spec));
+        js["specs"][stages[k].tests[i].test.name] = specText(stages[k].tests[i].spec);
+      }
       md += fmt::format("| {} | {} | {} | {:.4f} → {:.4f} | {} → {} | {} ({}) |\n",
-                        sysid::toString(s.kind), specText(s.spec), gains, s.cost_before,
-                        s.cost_after, s.met_before ? "yes" : "no", s.met_after ? "yes" : "no",
-                        s.evaluations, s.optimiser_status);
+                        sysid::toString(s.kind), specs, gains, s.cost_before, s.cost_after,
+                        s.met_before ? "yes" : "no", s.met_after ? "yes" : "no", s.evaluations,
+                        s.optimiser_status);
       js["cost_before"] = s.cost_before;
       js["cost_after"] = s.cost_after;
       js["met_before"] = s.met_before;
       js["met_after"] = s.met_after;
       js["evaluations"] = s.evaluations;
       js["optimiser_status"] = s.optimiser_status;
-      for (std::size_t i = 0; i < s.results_before.size(); ++i) {
-        const auto& b = s.results_before[i];
-        const auto& a = s.results_after[i];
-        table += metricsRow("hand-tuned", b) + metricsRow("found", a);
-        js["tests"].push_back({{"before", metricsJson(b)}, {"after", metricsJson(a)}});
+      report["search"].push_back(js);
+      code = s.met_after ? code : 1;
+    }
+    // The whole procedure with all hand-tuned gains and with all found gains.
+    std::string table =
+        "\n### The procedure with the hand-tuned and the found gains\n\n| test | gains | rise | "
+        "overshoot | settling (2 %) | steady-state error | late RMS error | ITAE | spec |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+    for (const sysid::TuningStage& stage : stages) {
+      for (const sysid::SpecifiedTest& t : stage.tests) {
+        const sysid::StepResult b = sysid::runStepTest(t.test, hand_tuned, so.setup);
+        const sysid::StepResult a = sysid::runStepTest(t.test, r.found, so.setup);
+        const auto verdict = [&](const sysid::StepResult& x) {
+          return sysid::specExcess(x, t.spec) == 0.0 ? std::string("met") : std::string("not met");
+        };
+        table += metricsRow("hand-tuned", b, verdict(b)) + metricsRow("found", a, verdict(a));
+        report["procedure"].push_back({{"hand_tuned", metricsJson(b)}, {"found", metricsJson(a)}});
         written = written && writeStepPng(o.out + "/step_" + b.test.name + ".png", b, &a);
         fmt::print("burrow sysid: {:<15} hand-tuned {}\n{:<29} found {}\n", b.test.name,
                    metricsText(b), "", metricsText(a));
       }
-      report["search"].push_back(js);
-      code = s.met_after ? code : 1;
     }
+    std::string sets;
     const auto& f = r.found;
     for (const auto& [name, value] :
          {std::pair{"position_gain_per_s", f.position_gain_per_s},
@@ -511,7 +534,7 @@ int runSysid(const SysidOptions& o) {
       sets += fmt::format("--set vehicle.dynamics.rolling.{}={:.4g} ", name, value);
       report["found_gains"][name] = value;
     }
-    md += "\n" + table + "\nTo try the found gains in the simulator:\n\n```\n" + sets +
+    md += table + "\nTo try the found gains in the simulator:\n\n```\n" + sets +
           "\n```\n\nPlots: `step_<test>.png` (orange: hand-tuned, blue: found).\n";
     std::ofstream(o.out + "/found_gains.txt") << sets << "\n";
   }

@@ -34,8 +34,8 @@ Floor gravelFloor() {
   f.name = "gravel";
   f.rolling_resistance = 0.15;
   f.friction_coefficient = 0.45;
-  f.bump_height_m = 0.012;
-  f.bump_cell_m = 0.06;
+  f.bump_height_m = 0.006;
+  f.bump_cell_m = 0.05;
   f.seed = 3;
   return f;
 }

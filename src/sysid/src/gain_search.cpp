@@ -67,6 +67,7 @@ struct Problem {
   const GainSearchOptions* options{nullptr};
   std::vector<Variable> vars;
   RollingControllerParams base;
+  std::vector<double> x0;  ///< log-gains at the start
   int evaluations{0};
   double best_cost{std::numeric_limits<double>::infinity()};
   std::vector<double> best_x;
@@ -84,7 +85,11 @@ struct Problem {
     double j = 0.0;
     try {
       const RollingControllerParams p = apply(x);
-      j = stageCost(runStepTests(stage->tests, p, options->setup), stage->spec, *options);
+      j = stageCost(runStepTests(testsOf(*stage), p, options->setup), *stage, *options);
+      for (std::size_t i = 0; i < vars.size(); ++i) {
+        const double d = x[i] - x0[i];
+        j += options->regularisation * d * d;
+      }
     } catch (const ConfigError&) {
       j = options->failure_cost * static_cast<double>(stage->tests.size());
     }
@@ -105,9 +110,13 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return static_cast<Problem*>(data)->cost(x);
 }
 
-bool met(const std::vector<StepResult>& results, const StepSpec& spec) {
-  return std::all_of(results.begin(), results.end(),
-                     [&](const StepResult& r) { return specExcess(r, spec) == 0.0; });
+bool met(const std::vector<StepResult>& results, const TuningStage& stage) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (specExcess(results[i], stage.tests[i].spec) != 0.0) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -123,24 +132,50 @@ double specExcess(const StepResult& r, const StepSpec& spec, double failure_cost
   return relativeExcess(rise, spec.max_rise_time_s) +
          relativeExcess(m.overshoot, spec.max_overshoot) +
          relativeExcess(settling, spec.max_settling_time_s) +
-         relativeExcess(m.steady_state_error, spec.max_steady_state_error);
+         relativeExcess(m.steady_state_error, spec.max_steady_state_error) +
+         relativeExcess(r.late_rms_error, spec.max_late_rms_error);
 }
 
 std::vector<TuningStage> defaultStages() {
-  std::vector<TuningStage> stages{
-      {StepTestKind::Pitch, {0.25, 0.10, 0.6, 0.005}, {}},
-      {StepTestKind::Velocity, {0.8, 0.10, 2.0, 0.01}, {}},
-      {StepTestKind::Heading, {0.6, 0.10, 1.5, 0.01}, {}},
-      {StepTestKind::Position, {0.0, 0.05, 8.0, 0.01}, {}},
+  const auto specFor = [](const StepTest& t) {
+    switch (t.kind) {
+      case StepTestKind::Pitch:
+        return StepSpec{0.25, 0.10, 0.6, 0.004, 0.0};
+      case StepTestKind::Velocity:
+        return StepSpec{0.8, 0.10, 1.5, 0.01, 0.0};
+      case StepTestKind::Heading:
+        if (t.floor.name == "dirt") {
+          return StepSpec{1.0, 0.15, 0.0, 0.015, 0.015};
+        }
+        if (t.floor.name == "gravel") {
+          return StepSpec{1.2, 0.25, 0.0, 0.02, 0.02};
+        }
+        return StepSpec{0.8, 0.10, 1.5, 0.006, 0.0};
+      case StepTestKind::Position:
+        return StepSpec{0.0, 0.05, 6.0, 0.01, 0.0};
+    }
+    return StepSpec{};
   };
+  std::vector<TuningStage> stages{{StepTestKind::Pitch, {}},
+                                  {StepTestKind::Velocity, {}},
+                                  {StepTestKind::Heading, {}},
+                                  {StepTestKind::Position, {}}};
   for (const StepTest& t : tuningProcedure()) {
     for (TuningStage& s : stages) {
       if (s.kind == t.kind) {
-        s.tests.push_back(t);
+        s.tests.push_back({t, specFor(t)});
       }
     }
   }
   return stages;
+}
+
+std::vector<StepTest> testsOf(const TuningStage& stage) {
+  std::vector<StepTest> tests;
+  for (const SpecifiedTest& t : stage.tests) {
+    tests.push_back(t.test);
+  }
+  return tests;
 }
 
 std::vector<std::string> stageGainNames(StepTestKind kind) {
@@ -163,18 +198,21 @@ void GainSearchOptions::validate() const {
   validation::requirePositive(kPrefix, "initial_log_step", initial_log_step);
   validation::requireNonNegative(kPrefix, "violation_weight", violation_weight);
   validation::requirePositive(kPrefix, "failure_cost", failure_cost);
+  validation::requireNonNegative(kPrefix, "regularisation", regularisation);
   setup.validate();
 }
 
-double stageCost(const std::vector<StepResult>& results, const StepSpec& spec,
+double stageCost(const std::vector<StepResult>& results, const TuningStage& stage,
                  const GainSearchOptions& options) {
   double j = 0.0;
-  for (const StepResult& r : results) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const StepResult& r = results[i];
     if (!r.completed || !r.metrics.valid) {
       j += options.failure_cost;
       continue;
     }
-    j += r.itae + options.violation_weight * specExcess(r, spec, options.failure_cost);
+    j += r.itae +
+         options.violation_weight * specExcess(r, stage.tests[i].spec, options.failure_cost);
   }
   return j;
 }
@@ -189,10 +227,10 @@ GainSearchResult searchGains(const RollingControllerParams& start,
       throw ConfigError("searchGains: the " + std::string(toString(s.kind)) +
                         " stage has no tests");
     }
-    for (const StepTest& t : s.tests) {
-      t.validate();
-      if (t.kind != s.kind) {
-        throw ConfigError("searchGains: test " + t.name + " is not a " +
+    for (const SpecifiedTest& t : s.tests) {
+      t.test.validate();
+      if (t.test.kind != s.kind) {
+        throw ConfigError("searchGains: test " + t.test.name + " is not a " +
                           std::string(toString(s.kind)) + " test");
       }
     }
@@ -212,7 +250,9 @@ GainSearchResult searchGains(const RollingControllerParams& start,
     std::vector<double> upper(n);
     StageResult sr;
     sr.kind = stage.kind;
-    sr.spec = stage.spec;
+    for (const SpecifiedTest& t : stage.tests) {
+      sr.specs.push_back(t.spec);
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const double v = problem.vars[i].get(current);
       if (!(v > 0.0)) {
@@ -227,9 +267,11 @@ GainSearchResult searchGains(const RollingControllerParams& start,
       upper[i] = std::min(x[i] + std::log(options.range_factor),
                           std::log(std::max(v, problem.vars[i].upper_cap)));
     }
-    sr.results_before = runStepTests(stage.tests, current, options.setup);
-    sr.cost_before = stageCost(sr.results_before, stage.spec, options);
-    sr.met_before = met(sr.results_before, stage.spec);
+    problem.x0 = x;
+    const std::vector<StepTest> tests = testsOf(stage);
+    sr.results_before = runStepTests(tests, current, options.setup);
+    sr.cost_before = stageCost(sr.results_before, stage, options);
+    sr.met_before = met(sr.results_before, stage);
 
     nlopt_opt opt = nlopt_create(NLOPT_LN_NELDERMEAD, static_cast<unsigned>(n));
     nlopt_set_lower_bounds(opt, lower.data());
@@ -251,9 +293,9 @@ GainSearchResult searchGains(const RollingControllerParams& start,
     for (const Variable& v : problem.vars) {
       sr.after.push_back(v.get(found));
     }
-    sr.results_after = runStepTests(stage.tests, found, options.setup);
-    sr.cost_after = stageCost(sr.results_after, stage.spec, options);
-    sr.met_after = met(sr.results_after, stage.spec);
+    sr.results_after = runStepTests(tests, found, options.setup);
+    sr.cost_after = std::min(sr.cost_before, problem.best_cost);
+    sr.met_after = met(sr.results_after, stage);
     current = found;
     out.stages.push_back(std::move(sr));
   }

@@ -11,6 +11,9 @@
 namespace burrow::sysid {
 namespace {
 
+/// Heading test: driving time before the step [s].
+constexpr double kRunUp_s = 2.0;
+
 double pitchOf(const vehicle::RigidBodyState& s) {
   const Mat3 r = s.attitude.toRotationMatrix();
   const double yaw = std::atan2(r(1, 0), r(0, 0));
@@ -36,6 +39,15 @@ void finish(StepResult& r, const StepTestSetup& setup) {
   }
   const double t_end = r.time_s.empty() ? 1.0 : r.time_s.back();
   r.itae = itae / (step * 0.5 * t_end * t_end);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < r.time_s.size(); ++i) {
+    if (r.time_s[i] >= 0.5 * t_end) {
+      sum += (r.final - r.response[i]) * (r.final - r.response[i]);
+      ++count;
+    }
+  }
+  r.late_rms_error = count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
 }
 
 StepResult runPitch(const StepTest& test, const control::RollingControllerParams& gains,
@@ -92,7 +104,8 @@ StepResult runRolling(const StepTest& test, control::RollingControllerParams gai
   p.wheels = wheelsOn(test.floor, setup.wheels);
   p.rolling = gains;
   p.physics_step_s = setup.physics_step_s;
-  const double reach = std::abs(test.step) + 2.0 * gains.max_speed_mps * test.duration_s;
+  const double reach =
+      std::abs(test.step) + 2.0 * gains.max_speed_mps * (test.duration_s + kRunUp_s);
   const double travel = test.kind == StepTestKind::Position ? std::abs(test.step) + 1.0 : reach;
   const auto ground = makeGround(test.floor, Vec2(-2.0, -travel - 1.0), Vec2(travel + 2.0, travel + 1.0));
   control::DynamicVehicle vehicle(p, ground.get());
@@ -111,6 +124,18 @@ StepResult runRolling(const StepTest& test, control::RollingControllerParams gai
   const long settle_steps = std::lround(setup.settle_s / dt);
   for (long k = 0; k < settle_steps; ++k) {
     vehicle.step(hold, sim::VehicleInputs{}, dt);
+  }
+  if (test.kind == StepTestKind::Heading) {
+    // The heading is held while moving forward (§3.5.2): get up to speed first, heading held.
+    PositionTarget drive;
+    drive.mobility_mode = MobilityMode::Ground;
+    drive.xy_control = ControlMode::Velocity;
+    drive.xy_frame = Frame::GravityAlignedBody;
+    drive.velocity = Vec3(test.forward_speed_mps, 0.0, 0.0);
+    const long drive_steps = std::lround(kRunUp_s / dt);
+    for (long k = 0; k < drive_steps; ++k) {
+      vehicle.step(drive, sim::VehicleInputs{}, dt);
+    }
   }
   const State s0 = vehicle.state();
   PositionTarget target;

@@ -25,13 +25,17 @@ StepResult fakeResult(double rise, double overshoot, double settling, double sse
 }
 
 TEST(GainSearch, SpecExcessIsTheSumOfRelativeExcesses) {
-  const StepSpec spec{1.0, 0.1, 2.0, 0.01};
+  const StepSpec spec{1.0, 0.1, 2.0, 0.01, 0.0};
   EXPECT_DOUBLE_EQ(specExcess(fakeResult(0.5, 0.05, 1.0, 0.005), spec), 0.0);
   EXPECT_NEAR(specExcess(fakeResult(1.5, 0.2, 1.0, 0.005), spec), 0.5 + 1.0, 1e-12);
   // Not settled: settling counts as twice the duration (8 s against 2 s: excess 3).
   EXPECT_NEAR(specExcess(fakeResult(0.5, 0.0, NAN, 0.0), spec), 3.0, 1e-12);
   // A limit of 0 is not checked.
-  EXPECT_DOUBLE_EQ(specExcess(fakeResult(99.0, 0.0, 1.0, 0.0), StepSpec{0.0, 0.1, 2.0, 0.01}), 0.0);
+  EXPECT_DOUBLE_EQ(specExcess(fakeResult(99.0, 0.0, 1.0, 0.0), StepSpec{0.0, 0.1, 2.0, 0.01, 0.0}), 0.0);
+  // The late RMS error counts when asked for.
+  StepResult shaky = fakeResult(0.5, 0.0, 1.0, 0.0);
+  shaky.late_rms_error = 0.03;
+  EXPECT_NEAR(specExcess(shaky, StepSpec{0.0, 0.0, 0.0, 0.0, 0.02}), 0.5, 1e-12);
   StepResult failed;
   EXPECT_DOUBLE_EQ(specExcess(failed, spec, 7.0), 7.0);
 }
@@ -46,6 +50,10 @@ TEST(GainSearch, StagesFollowTheThesissOrder) {
   EXPECT_EQ(stages[0].tests.size(), 2U);
   EXPECT_EQ(stages[2].tests.size(), 3U);
   EXPECT_EQ(stageGainNames(StepTestKind::Pitch).size(), 3U);
+  // The rough floors ask for a bounded wobble instead of the 2 % band.
+  EXPECT_EQ(stages[2].tests[2].test.floor.name, "gravel");
+  EXPECT_EQ(stages[2].tests[2].spec.max_settling_time_s, 0.0);
+  EXPECT_GT(stages[2].tests[2].spec.max_late_rms_error, 0.0);
 }
 
 // Detuned pitch loop: a fifth of the P gain, a third of the D gain.
@@ -60,7 +68,9 @@ control::RollingControllerParams detuned() {
 std::vector<TuningStage> pitchStage() {
   std::vector<TuningStage> stages = defaultStages();
   stages.resize(1);
-  stages[0].spec = StepSpec{0.5, 0.15, 1.2, 0.01};  // loose
+  for (SpecifiedTest& t : stages[0].tests) {
+    t.spec = StepSpec{0.5, 0.15, 1.2, 0.01, 0.0};  // loose
+  }
   return stages;
 }
 
@@ -118,7 +128,7 @@ TEST(GainSearch, BadInputIsAConfigError) {
   empty[0].tests.clear();
   EXPECT_THROW((void)searchGains({}, empty, {}), ConfigError);
   std::vector<TuningStage> mixed = pitchStage();
-  mixed[0].tests.push_back(tuningProcedure()[2]);  // a velocity test in the pitch stage
+  mixed[0].tests.push_back({tuningProcedure()[2], {}});  // a velocity test in the pitch stage
   EXPECT_THROW((void)searchGains({}, mixed, {}), ConfigError);
   control::RollingControllerParams no_integral;
   no_integral.pitch_i_gain_per_s3 = 0.0;

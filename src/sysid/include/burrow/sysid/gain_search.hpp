@@ -6,9 +6,11 @@
 /// pitch loop, so the pitch loop comes first). Each stage minimises, with a derivative-free local
 /// optimiser from nlopt (Nelder-Mead on the logarithms of the gains, bounded), the cost
 ///   J = sum over its tests of ITAE + violation_weight * sum of relative spec excesses,
+///     + regularisation * |log gains - log start gains|^2,
 /// where an excess is max(0, metric / limit - 1) (a run that does not settle counts its settling
-/// time as twice its duration, one that tips over costs failure_cost). Deterministic: the same
-/// start, specs and options give the same gains.
+/// time as twice its duration, one that tips over costs failure_cost); the last term keeps gains
+/// the tests do not determine where they were. Deterministic: the same start, specs and options
+/// give the same gains.
 
 #include <cstdint>
 #include <string>
@@ -25,6 +27,13 @@ struct StepSpec {
   double max_overshoot{0.0};        ///< fraction of the step
   double max_settling_time_s{0.0};  ///< 2 % band [s]
   double max_steady_state_error{0.0};  ///< units of the response
+  double max_late_rms_error{0.0};  ///< StepResult::late_rms_error, units of the response
+};
+
+/// A test and the spec it must meet.
+struct SpecifiedTest {
+  StepTest test;
+  StepSpec spec;
 };
 
 /// How far `result` is from `spec`: the sum of the relative excesses (0 = met). A run that did
@@ -32,20 +41,21 @@ struct StepSpec {
 [[nodiscard]] double specExcess(const StepResult& result, const StepSpec& spec,
                                 double failure_cost = 100.0);
 
-/// One stage of the procedure: its tests, their spec and which gains it tunes.
+/// One stage of the procedure: its loop (which gains it tunes) and its tests with their specs.
 struct TuningStage {
   StepTestKind kind{StepTestKind::Pitch};
-  StepSpec spec;
-  std::vector<StepTest> tests;
+  std::vector<SpecifiedTest> tests;
 };
 
 /// The specifications of docs/vehicle.md ("System identification") over tuningProcedure():
-/// pitch (0.2 rad steps): rise <= 0.25 s, overshoot <= 10 %, settling <= 0.6 s, error <= 0.005 rad;
-/// velocity (0.5 m/s): rise <= 0.8 s, overshoot <= 10 %, settling <= 2.0 s, error <= 0.01 m/s;
-/// heading (0.3 rad, three floors): rise <= 0.6 s, overshoot <= 10 %, settling <= 1.5 s,
-///   error <= 0.01 rad;
-/// position (0.5, 1, 2 m): overshoot <= 5 %, settling <= 8 s, error <= 0.01 m (rise not checked:
-///   the speed limit sets it for the long steps).
+/// - pitch (+-0.2 rad): rise <= 0.25 s, overshoot <= 10 %, settling <= 0.6 s, error <= 0.004 rad;
+/// - velocity (0.5 m/s): rise <= 0.8 s, overshoot <= 10 %, settling <= 1.5 s, error <= 0.01 m/s;
+/// - heading (0.3 rad): flat: rise <= 0.8 s, overshoot <= 10 %, settling <= 1.5 s, error <=
+///   0.006 rad; dirt: rise <= 1.0 s, overshoot <= 15 %, error and late RMS <= 0.015 rad;
+///   gravel: rise <= 1.2 s, overshoot <= 25 %, error and late RMS <= 0.02 rad (the bumps keep
+///   shaking the heading, so the 2 % band is not asked for);
+/// - position (0.5, 1, 2 m): overshoot <= 5 %, settling <= 6 s, error <= 0.01 m (rise not
+///   checked: the speed limit sets it for the long steps).
 [[nodiscard]] std::vector<TuningStage> defaultStages();
 
 /// Names of the gains a stage tunes (RollingControllerParams fields; the pitch integral is tuned
@@ -60,6 +70,7 @@ struct GainSearchOptions {
   double initial_log_step{0.4};  ///< Nelder-Mead's initial simplex size in log-gain, > 0
   double violation_weight{10.0};  ///< >= 0
   double failure_cost{100.0};     ///< cost of a test that tips over or has no metrics, > 0
+  double regularisation{0.01};    ///< weight of the squared log-gain change, >= 0
   StepTestSetup setup{};
 
   /// @throws ConfigError naming the field and the value.
@@ -69,12 +80,14 @@ struct GainSearchOptions {
 /// Outcome of one stage.
 struct StageResult {
   StepTestKind kind{StepTestKind::Pitch};
-  StepSpec spec;
+  std::vector<StepSpec> specs;  ///< per test, as the stage's tests
   std::vector<std::string> gain_names;
-  std::vector<double> before;  ///< gain values at the start of the stage
+  /// Gain values at the start of the stage (the start gains of this loop; the earlier stages'
+  /// found gains are in place for the inner loops).
   std::vector<double> after;   ///< found
-  double cost_before{0.0};
-  double cost_after{0.0};
+  std::vector<double> before;
+  double cost_before{0.0};  ///< J at the start of the stage (no regularisation)
+  double cost_after{0.0};   ///< J with the found gains, regularisation included
   bool met_before{false};  ///< every test of the stage met the spec
   bool met_after{false};
   int evaluations{0};
@@ -90,9 +103,13 @@ struct GainSearchResult {
   std::vector<StageResult> stages;
 };
 
-/// The cost J of `results` against `spec` (see the file comment).
-[[nodiscard]] double stageCost(const std::vector<StepResult>& results, const StepSpec& spec,
+/// The cost J of `results` against the stage's specs (see the file comment) without the
+/// regularisation: results[i] belongs to stage.tests[i].
+[[nodiscard]] double stageCost(const std::vector<StepResult>& results, const TuningStage& stage,
                                const GainSearchOptions& options);
+
+/// The tests of `stage`, in order.
+[[nodiscard]] std::vector<StepTest> testsOf(const TuningStage& stage);
 
 /// Tunes `start` stage by stage. A stage keeps the start values when nothing better is found.
 /// @throws ConfigError if `start`, `stages` or `options` is invalid.

@@ -6,7 +6,7 @@
 ///    forward and back (RollingController::updatePitch);
 /// 2. velocity: 0.5 m/s forward for 4 s on the flat floor, compared with the 2 m that asks for;
 /// 3. heading: hold a heading while driving forward on flat, dirt and gravel-like floors
-///    (floors.hpp): a heading step towards a far target at a limited speed;
+///    (floors.hpp): after 2 s at 0.5 m/s, a heading step towards a far target (speed limited);
 /// 4. position: steps to a range of positions ahead.
 /// Tests 2-4 run control::DynamicVehicle (the rolling controller on the wheeled rigid body, RK4,
 /// 1 kHz). Each reports rise time, overshoot, settling time and steady-state error
@@ -83,6 +83,9 @@ struct StepResult {
   /// Integral of t |final - y| dt over the test, normalised by |step| duration^2 / 2 (0 = an
   /// instant step, 1 = no response).
   double itae{0.0};
+  /// RMS of final - y over the second half of the test (how well it holds under the floor's
+  /// disturbances) [units of y].
+  double late_rms_error{0.0};
   /// Velocity test: distance travelled along the heading (the thesis compares it with speed x
   /// time) [m]; NaN for the others.
   double distance_m{std::numeric_limits<double>::quiet_NaN()};
