@@ -79,6 +79,34 @@ if(BURROW_BUILD_TESTS)
     burrow_cli_case(estimate_empty_out 2 "--out: must not be empty" estimate --out @EMPTY@)
     burrow_cli_case(estimate_negative_seed 2 "--seed: must be an integer" estimate --out @OUT@ --seed -1)
   endif()
+  if(TARGET burrow::sysid)
+    # The thrust rating from the simulated manual flight, the step tests with their PNGs, and the
+    # written log read back as a file.
+    add_test(NAME cli_sysid
+      COMMAND sh -c "$0 sysid --out $1 --simulated-hover-log --steps && test -s $1/hover_log.png && test -s $1/step_pitch_forward.png && test -s $1/step_heading_gravel.png && grep -q 'Thrust rating' $1/report.md && grep -q velocity_0.5 $1/report.json && $0 sysid --out $1/again --hover-log $1/hover_log.csv | grep -q 'thrust rating 0.63'"
+              $<TARGET_FILE:burrow> ${CMAKE_CURRENT_BINARY_DIR}/cli_sysid)
+    set_tests_properties(cli_sysid PROPERTIES TIMEOUT 120 LABELS cli)
+    # A short search (exit 0 or 1: 5 evaluations per stage need not meet the specs).
+    add_test(NAME cli_sysid_search
+      COMMAND sh -c "$0 sysid --out $1 --search --max-evaluations 5; rc=$?; test $rc -le 1 && grep -q 'Gain search' $1/report.md && grep -q pitch_p_gain_per_s2 $1/found_gains.txt && test -s $1/step_position_2.png"
+              $<TARGET_FILE:burrow> ${CMAKE_CURRENT_BINARY_DIR}/cli_sysid_search)
+    set_tests_properties(cli_sysid_search PROPERTIES TIMEOUT 300 LABELS cli)
+    burrow_cli_case(sysid_nothing 2 "nothing to do: give --hover-log FILE" sysid --out @OUT@)
+    burrow_cli_case(sysid_missing_log 2 "--hover-log: .*none.csv: cannot open the file"
+                    sysid --out @OUT@ --hover-log ${_cli}/data/none.csv)
+    burrow_cli_case(sysid_nan_log 2
+                    "--hover-log: .*hover_nan.csv:3: column 'thrust': expected a finite number [(]got 'nan'[)]"
+                    sysid --out @OUT@ --hover-log ${_cli}/data/hover_nan.csv)
+    burrow_cli_case(sysid_no_hover 2 "hover_climb.csv: no hover segment"
+                    sysid --out @OUT@ --hover-log ${_cli}/data/hover_climb.csv)
+    burrow_cli_case(sysid_missing_column 2 "hover_climb.csv:1: header: no column 'z'"
+                    sysid --out @OUT@ --hover-log ${_cli}/data/hover_climb.csv --altitude-column z)
+    burrow_cli_case(sysid_bad_max_vz 2 "--max-vz: must be in" sysid --out @OUT@ --steps --max-vz 0)
+    burrow_cli_case(sysid_bad_evaluations 2 "--max-evaluations: must be an integer"
+                    sysid --out @OUT@ --search --max-evaluations 0)
+    burrow_cli_case(sysid_two_logs 2 "--hover-log and --simulated-hover-log exclude each other"
+                    sysid --out @OUT@ --simulated-hover-log --hover-log ${_cli}/data/hover_nan.csv)
+  endif()
   if(TARGET burrow::scenario)
     set(_ok ${PROJECT_SOURCE_DIR}/src/scenario/test/data/ok.yaml)
     burrow_cli_case(sim_empty_out 2 "--out: must not be empty" sim ${_ok} --out @EMPTY@)
