@@ -446,12 +446,13 @@ int runSysid(const SysidOptions& o) {
                e->thrust_rating, e->ci95_low, e->ci95_high, log->source);
   }
 
-  const control::RollingControllerParams hand_tuned;
+  const control::RollingControllerParams defaults;
+  const control::RollingControllerParams hand_tuned = sysid::handTunedRollingGains();
   if (o.steps && !o.search) {
     md += "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
           "| steady-state error | late RMS error | ITAE | |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const sysid::StepTest& t : sysid::tuningProcedure()) {
-      const sysid::StepResult r = sysid::runStepTest(t, hand_tuned);
+      const sysid::StepResult r = sysid::runStepTest(t, defaults);
       md += metricsRow("default", r);
       report["steps"].push_back(metricsJson(r));
       written = written && writeStepPng(o.out + "/step_" + t.name + ".png", r, nullptr);
@@ -531,7 +532,7 @@ int runSysid(const SysidOptions& o) {
           {"pitch_p_gain_per_s2", f.pitch_p_gain_per_s2},
           {"pitch_d_gain_per_s", f.pitch_d_gain_per_s},
           {"pitch_i_gain_per_s3", f.pitch_i_gain_per_s3}}) {
-      sets += fmt::format("--set vehicle.dynamics.rolling.{}={:.4g} ", name, value);
+      sets += fmt::format("--set vehicle.dynamics.rolling.{}={:.5g} ", name, value);
       report["found_gains"][name] = value;
     }
     md += table + "\nTo try the found gains in the simulator:\n\n```\n" + sets +

@@ -136,6 +136,19 @@ double specExcess(const StepResult& r, const StepSpec& spec, double failure_cost
          relativeExcess(r.late_rms_error, spec.max_late_rms_error);
 }
 
+RollingControllerParams handTunedRollingGains() {
+  RollingControllerParams p;
+  p.position_gain_per_s = 1.0;
+  p.yaw_p_gain_per_s2 = 16.0;
+  p.yaw_d_gain_per_s = 8.0;
+  p.velocity_gain_per_s = 2.0;
+  p.velocity_i_gain_per_s2 = 1.0;
+  p.pitch_p_gain_per_s2 = 64.0;
+  p.pitch_d_gain_per_s = 16.0;
+  p.pitch_i_gain_per_s3 = 16.0;
+  return p;
+}
+
 std::vector<TuningStage> defaultStages() {
   const auto specFor = [](const StepTest& t) {
     switch (t.kind) {

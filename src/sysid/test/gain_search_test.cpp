@@ -117,6 +117,34 @@ TEST(GainSearch, NeverReturnsWorseThanItsStart) {
   EXPECT_LE(r.stages[0].cost_after, r.stages[0].cost_before);
 }
 
+TEST(GainSearch, TheDefaultGainsAreWhatTheSearchFindsFromTheHandTunedOnes) {
+  // "The default gains come from it" (issue 18): RollingControllerParams' defaults are the
+  // search's result to four significant digits. Deterministic on one platform; a different
+  // compiler may round differently along the way, hence a relative tolerance.
+  const GainSearchResult r = searchGains(handTunedRollingGains(), defaultStages(), {});
+  const control::RollingControllerParams d;
+  const auto near = [](double found, double def) { EXPECT_NEAR(found / def, 1.0, 0.01) << def; };
+  near(r.found.pitch_p_gain_per_s2, d.pitch_p_gain_per_s2);
+  near(r.found.pitch_d_gain_per_s, d.pitch_d_gain_per_s);
+  near(r.found.pitch_i_gain_per_s3, d.pitch_i_gain_per_s3);
+  near(r.found.velocity_gain_per_s, d.velocity_gain_per_s);
+  near(r.found.velocity_i_gain_per_s2, d.velocity_i_gain_per_s2);
+  near(r.found.yaw_p_gain_per_s2, d.yaw_p_gain_per_s2);
+  near(r.found.yaw_d_gain_per_s, d.yaw_d_gain_per_s);
+  near(r.found.position_gain_per_s, d.position_gain_per_s);
+  for (const StageResult& s : r.stages) {
+    EXPECT_FALSE(s.met_before) << toString(s.kind);
+    EXPECT_TRUE(s.met_after) << toString(s.kind);
+    EXPECT_LT(s.cost_after, s.cost_before);
+  }
+  // The defaults themselves meet every spec.
+  for (const TuningStage& stage : defaultStages()) {
+    for (const SpecifiedTest& t : stage.tests) {
+      EXPECT_EQ(specExcess(runStepTest(t.test, d), t.spec), 0.0) << t.test.name;
+    }
+  }
+}
+
 TEST(GainSearch, BadInputIsAConfigError) {
   GainSearchOptions o;
   o.max_evaluations_per_stage = 0;

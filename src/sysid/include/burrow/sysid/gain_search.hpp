@@ -47,6 +47,12 @@ struct TuningStage {
   std::vector<SpecifiedTest> tests;
 };
 
+/// The hand-tuned rolling gains the search starts from (the thesis: "gains of the previous
+/// rollocopter can be used for the initial estimates"): position 1.0, yaw 16 / 8, velocity 2.0 /
+/// 1.0, pitch 64 / 16 / 16. The defaults of RollingControllerParams are what the search finds
+/// from here with defaultStages() and GainSearchOptions{} (to five significant digits).
+[[nodiscard]] control::RollingControllerParams handTunedRollingGains();
+
 /// The specifications of docs/vehicle.md ("System identification") over tuningProcedure():
 /// - pitch (+-0.2 rad): rise <= 0.25 s, overshoot <= 10 %, settling <= 0.6 s, error <= 0.004 rad;
 /// - velocity (0.5 m/s): rise <= 0.8 s, overshoot <= 10 %, settling <= 1.5 s, error <= 0.01 m/s;
