@@ -117,6 +117,7 @@ struct EnvironmentRun::Impl {
     }
     fan_ranges.resize(fan_dirs.size());
     low_fan_dirs = fan_dirs;
+    rolled_fan_dirs = fan_dirs;
 
     // The start's own column gives its ground and ceiling (multi-level meshes, overhangs); it
     // must be in the free space the mesh encloses, with a floor below (sim/free_space.hpp).
@@ -425,6 +426,7 @@ struct EnvironmentRun::Impl {
       // Taking off and landing the wheels are still the ground's reference (the rolling volume
       // applies there): the ground does not jump when the mode does.
       const bool wheels = rolling || s.position.z() - *g < sphere_clear_height;
+      axle_cross_slope = 0.0;
       ground_z = wheels ? wheelContactGround(o, *g) : *g;
       return true;
     }
@@ -433,8 +435,8 @@ struct EnvironmentRun::Impl {
 
   /// Rolling, the body rests on its two wheels (discs in the body's x-z plane at
   /// +-wheel_offset_y_m), not on the point under its centre: each wheel's axle height is the
-  /// highest of ground + the disc's height over it along the wheel, and the body (kept level)
-  /// sits at the mean of the two. A trough narrower than a wheel, or the foot of a wall under one
+  /// highest of ground + the disc's height over it along the wheel, and the body sits at the
+  /// mean of the two, its collision volume rolled with the axle (axle_cross_slope, rollFans). A trough narrower than a wheel, or the foot of a wall under one
   /// wheel, is bridged as the wheels do. Returns the ground z that puts the body origin a wheel
   /// radius above it. Probes that find no ground within reach of `centre_ground` (inside rock,
   /// past a drop) are skipped; a wheel with none keeps the centre's ground.
@@ -447,6 +449,7 @@ struct EnvironmentRun::Impl {
     constexpr std::array<double, 3> kAlong{-0.6, 0.0, 0.6};  // of the wheel radius
     const double reach = origin.z() - centre_ground + kWheelProbeBelow;
     double sum = 0.0;
+    double left_axle = 0.0;
     for (const double side : {1.0, -1.0}) {
       double axle = centre_ground + R;
       bool found = false;
@@ -461,6 +464,11 @@ struct EnvironmentRun::Impl {
         found = true;
       }
       sum += axle;
+      if (side > 0.0) {
+        left_axle = axle;
+      } else {
+        axle_cross_slope = (left_axle - axle) / (2.0 * y);
+      }
     }
     return 0.5 * sum - R;
   }
@@ -519,8 +527,9 @@ struct EnvironmentRun::Impl {
         }
       }
     };
-    fan(s.position, fan_dirs, "middle fan");
-    fan(s.position + Vec3(0.0, 0.0, body.half_height_m), fan_dirs, "top fan");
+    rollFans();
+    fan(s.position, rolled_fan_dirs, "middle fan");
+    fan(s.position + Vec3(0.0, 0.0, body.half_height_m), rolled_fan_dirs, "top fan");
     // The lowest fan follows the ground: a slope the wheels roll up or a bump lower than the
     // climbable step is ground, not a wall (the fan was horizontal, and met a 18 deg slope).
     const Vec3 low = s.position + Vec3(0.0, 0.0, dz_low);
@@ -547,12 +556,25 @@ struct EnvironmentRun::Impl {
     return text.data();
   }
 
+  /// The rolling volume rolls with its axle: the rays of the fans rise on the side of the higher
+  /// wheel and fall on the other by the axle's cross slope (axle_cross_slope) at the body's
+  /// radius. The body origin stays on the axle, so the fans keep their origins.
+  void rollFans() {
+    const double yaw = vehicle.state().yaw;
+    const Vec3 left(-std::sin(yaw), std::cos(yaw), 0.0);
+    for (std::size_t i = 0; i < fan_dirs.size(); ++i) {
+      const Vec3 d = fan_dirs[i].cast<double>();
+      rolled_fan_dirs[i] = (d + Vec3(0.0, 0.0, d.dot(left) * axle_cross_slope)).normalized().cast<float>();
+    }
+  }
+
   /// Tilts each ray of the lowest collision fan (from `low`, climbable_step_m above the ground
   /// under the body) to the ground at the body's radius in its direction, up or down by at most
   /// what the wheels roll over: the steepest rollable slope plus a climbable step on it (a bumpy
-  /// slope, a hump the vehicle has just rolled down). The ray stays horizontal where that ground
-  /// is not found within this rise (a wall, a drop) or is no plane (the ground half way is off the
-  /// line by more than half the climbable step: a block's edge, not a slope).
+  /// slope, a hump the vehicle has just rolled down). The ray stays as the axle rolls it
+  /// (rollFans) where that ground is not found within this rise (a wall, a drop) or is no plane
+  /// (the ground half way is off the line by more than half the climbable step: a block's edge,
+  /// not a slope).
   void tiltLowFan(const Vec3& low) {
     const double r = spec.vehicle.body.radius_m;
     const double step = spec.vehicle.climbable_step_m;
@@ -565,7 +587,8 @@ struct EnvironmentRun::Impl {
       return sim::surfaceBelow(world, Vec3(q.x(), q.y(), ground + reach), 2.0 * reach);
     };
     for (std::size_t i = 0; i < fan_dirs.size(); ++i) {
-      double dz = 0.0;
+      double dz = static_cast<double>(rolled_fan_dirs[i].z()) /
+                  std::max(1e-6, static_cast<double>(rolled_fan_dirs[i].head<2>().norm())) * r;
       if (const auto end = groundAt(r, fan_dirs[i])) {
         const auto mid = groundAt(0.5 * r, fan_dirs[i]);
         if (mid && std::abs(*mid - 0.5 * (ground + *end)) <= 0.5 * step) {
@@ -682,6 +705,7 @@ struct EnvironmentRun::Impl {
   Transform3 T_body_sensor{Transform3::Identity()};
   std::vector<Vec3f> fan_dirs;
   std::vector<Vec3f> low_fan_dirs;  ///< the lowest fan, tilted to the ground (tiltLowFan)
+  std::vector<Vec3f> rolled_fan_dirs;  ///< the fans rolled with the axle (rollFans)
   std::vector<float> fan_ranges;
   const char* gap_fan{nullptr};  ///< the fan that set the last clearanceGap(), if one did
   Vec3 gap_hit{Vec3::Zero()};    ///< where its ray met the surface (world) [m]
@@ -692,6 +716,7 @@ struct EnvironmentRun::Impl {
   double ground_z{0.0};             // the surface below the body: the start's, then updateColumn()
   double ceiling_z{kInf};           // the surface above the body (updateColumn)
   double centre_ground_z{0.0};      // the surface straight below the body origin (updateColumn)
+  double axle_cross_slope{0.0};  // (left - right axle height) / wheel track, rolling (updateColumn)
   double sphere_clear_height{0.3};  // flying above this over the ground: the sphere (ctor)
   sim::FreeSpaceTest free_space_test{sim::FreeSpaceTest::Parity};
   std::optional<double> top_clearance;
