@@ -160,6 +160,38 @@ TEST(RunnerMeshes, RollsUpASlopeTheWheelsClimbWithoutACollision) {
   EXPECT_NE(s.status, Status::Successful) << s.reason;
 }
 
+/// The 14 x 3 x 3 m tunnel with a ledge of `height` along its left side from y = `edge_y` (over
+/// x in [0, 14]); the body starts at x 2, on the axis.
+sim::TriangleMesh ledgeTunnel(double edge_y, double height) {
+  sim::TriangleMesh m;
+  sim::addBox(m, {0.0, -1.5, 0.0}, {14.0, 1.5, 3.0});
+  sim::addBox(m, {-0.1, edge_y, -0.1}, {14.1, 1.7, height});
+  return m;
+}
+
+TEST(RunnerMeshes, TheRollingVolumeRollsWithItsAxle) {
+  // The left wheel (y 0.275-0.325) on a 0.18 m ledge from y 0.15, the right one on the floor:
+  // kept level at the mean of the two axles, the body's lowest fan (0.08 m above it) would be
+  // 0.01 m below the ledge's top under its left rim; rolled with the axle (cross slope 0.3) it
+  // clears it by 0.065 m.
+  const Vec3 start(2.0, 0.0, 0.6);
+  auto env = meshEnvironment("ledge", writeObj(ledgeTunnel(0.15, 0.18), Winding::Original, "ledge"),
+                             start, 0.0);
+  env.timeout_s = 0.5;
+  const RunResult r = runSingle(env, RunMode::Ground);
+  EXPECT_EQ(r.status, Status::Timeout) << r.reason;
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  // A ridge under the rim only (y 0.15-0.25, both wheels on the floor) is not rolled away.
+  sim::TriangleMesh ridge;
+  sim::addBox(ridge, {0.0, -1.5, 0.0}, {14.0, 1.5, 3.0});
+  sim::addBox(ridge, {-0.1, 0.15, -0.1}, {14.1, 0.25, 0.1});
+  env = meshEnvironment("ridge", writeObj(ridge, Winding::Original, "ridge"), start, 0.0);
+  env.timeout_s = 0.5;
+  const RunResult c = runSingle(env, RunMode::Ground);
+  EXPECT_EQ(c.status, Status::Collided) << c.reason;
+  EXPECT_NE(c.reason.find("lowest fan, 90 deg left"), std::string::npos) << c.reason;
+}
+
 TEST(RunnerMeshes, StartOutsideTheFreeSpaceIsAnError) {
   for (const Winding w : {Winding::Original, Winding::Flipped}) {
     const auto file = writeObj(twoFloors(), w, "rock_" + std::to_string(static_cast<int>(w)));
