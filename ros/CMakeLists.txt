@@ -37,6 +37,7 @@ if(NOT shim_rc EQUAL 0)
 endif()
 
 set(BURROW_MSG_FILES msg/PositionTarget.msg msg/PlannerStatus.msg msg/MissionStatus.msg
+                     msg/RotorCommand.msg msg/ControllerStatus.msg msg/ExplorationStatus.msg
                      srv/MobilityService.srv)
 set(BURROW_MSG_HEADERS "")
 set(BURROW_MSG_SOURCES "")
@@ -107,6 +108,17 @@ if(TARGET burrow::mission)
   target_link_libraries(burrow_ros PUBLIC burrow::mission)
   target_compile_definitions(burrow_ros PUBLIC BURROW_ROS_HAS_MISSION=1)
 endif()
+# controller_node: the flight and rolling controllers (burrow::control, no simulator; the z
+# references of the targets resolve through burrow::mobility).
+if(TARGET burrow::control AND TARGET burrow::mobility)
+  target_link_libraries(burrow_ros PUBLIC burrow::control)
+  target_compile_definitions(burrow_ros PUBLIC BURROW_ROS_HAS_CONTROL=1)
+endif()
+# mission_node: the exploration mission (burrow::exploration, no simulator).
+if(TARGET burrow::exploration)
+  target_link_libraries(burrow_ros PUBLIC burrow::exploration)
+  target_compile_definitions(burrow_ros PUBLIC BURROW_ROS_HAS_EXPLORATION=1)
+endif()
 add_dependencies(burrow_ros burrow_msgs_generate)
 
 # burrow::ros_sim, the simulator side: the bag recorder of `burrow sim --record` (a
@@ -156,6 +168,12 @@ endif()
 # The mid-level planner owns the hybrid mission and reads its `hybrid:` section with burrow::config.
 if(TARGET burrow::mission AND EXISTS ${PROJECT_SOURCE_DIR}/src/config/src/mission_config.cpp)
   burrow_ros_node(mid_level_planner_node)
+endif()
+if(TARGET burrow::control AND TARGET burrow::mobility)
+  burrow_ros_node(controller_node)
+endif()
+if(TARGET burrow::exploration)
+  burrow_ros_node(mission_node)
 endif()
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/burrow_ros)
 install(DIRECTORY launch config rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/burrow_ros)

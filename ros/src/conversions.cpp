@@ -10,6 +10,10 @@
 #include "burrow/core/angles.hpp"
 #include "burrow/core/transform.hpp"
 
+#ifdef BURROW_ROS_HAS_CONTROL
+#include "burrow/mobility/z_reference.hpp"
+#endif
+
 namespace burrow_ros {
 namespace {
 
@@ -789,6 +793,257 @@ void toMessage(std::span<const burrow::PathNode> path, double stamp, const std::
     pose.pose.orientation.x = 0.0;
     pose.pose.orientation.y = 0.0;
     pose.pose.orientation.z = std::sin(0.5 * yaw);
+  }
+}
+
+#endif
+
+#ifdef BURROW_ROS_HAS_CONTROL
+
+Result<burrow::vehicle::RigidBodyState> rigidBodyFromMessage(const nav_msgs::Odometry& msg,
+                                                             const FrameNames& frames) {
+  auto state = fromMessage(msg, frames);  // the same checks and rejections
+  if (!state) {
+    return std::unexpected(state.error());
+  }
+  const auto& o = msg.pose.pose.orientation;
+  burrow::vehicle::RigidBodyState s;
+  s.stamp_s = state->stamp;
+  s.position_m = state->position;
+  s.velocity_mps = state->velocity;
+  s.attitude = burrow::Quat(o.w, o.x, o.y, o.z).normalized();
+  const auto& w = msg.twist.twist.angular;
+  s.angular_velocity_radps = burrow::Vec3(w.x, w.y, w.z);
+  s.rotor_speed_radps.setZero();
+  return s;
+}
+
+burrow::PositionTarget withControllerZ(const burrow::PositionTarget& target, double z_odom,
+                                       const burrow::Clearance& clearance) {
+  if (target.z_frame != burrow::ZFrame::Ground && target.z_frame != burrow::ZFrame::Ceiling) {
+    return target;
+  }
+  burrow::PositionTarget t = target;
+  if (t.z_control == burrow::ControlMode::Position) {
+    const burrow::ZReference ref{target.z_frame, target.position.z(), burrow::ControlMode::Position,
+                                 0.0};
+    t.position.z() = burrow::zInOdometry(ref, z_odom, clearance);
+  }
+  t.z_frame = burrow::ZFrame::Odometry;
+  return t;
+}
+
+void toMessage(const burrow::vehicle::RotorVector& speed_radps, double max_speed_radps,
+               burrow::MobilityMode mode, bool safe_command, double stamp,
+               const std::string& frame_id, burrow_msgs::RotorCommand& msg) {
+  using M = burrow_msgs::RotorCommand;
+  msg.header.stamp = toRosTime(stamp);
+  msg.header.frame_id = frame_id;
+  msg.mobility_mode =
+      mode == burrow::MobilityMode::Aerial ? M::MOBILITY_AERIAL : M::MOBILITY_GROUND;
+  msg.max_rotor_speed_radps = max_speed_radps;
+  msg.safe_command = safe_command;
+  for (int i = 0; i < 4; ++i) {
+    const double w = std::isfinite(speed_radps[i]) ? std::max(0.0, speed_radps[i]) : 0.0;
+    msg.rotor_speed_radps[i] = w;
+    msg.throttle[i] = max_speed_radps > 0.0 ? std::clamp(w / max_speed_radps, 0.0, 1.0) : 0.0;
+  }
+}
+
+std::string statusName(burrow::control::CommandStatus status) {
+  using burrow::control::CommandStatus;
+  switch (status) {
+    case CommandStatus::Ok:
+      return "ok";
+    case CommandStatus::NonFiniteState:
+      return "non_finite_state";
+    case CommandStatus::NonFiniteTarget:
+      return "non_finite_target";
+    case CommandStatus::UnsupportedFrame:
+      return "unsupported_frame";
+    case CommandStatus::BadTimeStep:
+      return "bad_time_step";
+  }
+  return "unknown";
+}
+
+std::string statusName(burrow::control::RollingStatus status) {
+  using burrow::control::RollingStatus;
+  switch (status) {
+    case RollingStatus::Ok:
+      return "ok";
+    case RollingStatus::NonFiniteState:
+      return "non_finite_state";
+    case RollingStatus::NonFiniteTarget:
+      return "non_finite_target";
+    case RollingStatus::UnsupportedFrame:
+      return "unsupported_frame";
+    case RollingStatus::BadTimeStep:
+      return "bad_time_step";
+  }
+  return "unknown";
+}
+
+void toMessage(const burrow::control::FlightCommand& command, burrow_msgs::ControllerStatus& msg) {
+  msg.status = statusName(command.status);
+  msg.reason = command.status == burrow::control::CommandStatus::Ok
+                   ? std::string()
+                   : std::string(burrow::control::toString(command.status));
+  msg.velocity_setpoint.x = command.velocity_setpoint_mps.x();
+  msg.velocity_setpoint.y = command.velocity_setpoint_mps.y();
+  msg.velocity_setpoint.z = command.velocity_setpoint_mps.z();
+  msg.collective_thrust_n = command.collective_thrust_n;
+  msg.saturated = command.tilt_limited || command.thrust_limited;
+}
+
+void toMessage(const burrow::control::RollingCommand& command, burrow_msgs::ControllerStatus& msg) {
+  msg.status = statusName(command.status);
+  msg.reason = command.status == burrow::control::RollingStatus::Ok
+                   ? std::string()
+                   : std::string(burrow::control::toString(command.status));
+  msg.velocity_setpoint.x = command.speed_setpoint_mps;
+  msg.velocity_setpoint.y = 0.0;
+  msg.velocity_setpoint.z = 0.0;
+  msg.collective_thrust_n = command.collective_thrust_n;
+  msg.saturated = command.pitch_limited;
+}
+
+#endif
+
+#ifdef BURROW_ROS_HAS_EXPLORATION
+
+Result<double> energyFromMessage(const sensor_msgs::BatteryState& msg, double capacity_j) {
+  if (!msg.present) {
+    return std::unexpected("battery not present");
+  }
+  if (std::isfinite(msg.percentage) && msg.percentage >= 0.0F && msg.percentage <= 1.0F &&
+      std::isfinite(capacity_j) && capacity_j > 0.0) {
+    return static_cast<double>(msg.percentage) * capacity_j;
+  }
+  if (std::isfinite(msg.charge) && std::isfinite(msg.voltage) && msg.charge >= 0.0F &&
+      msg.voltage >= 0.0F) {
+    return static_cast<double>(msg.charge) * static_cast<double>(msg.voltage) * 3600.0;
+  }
+  return std::unexpected(
+      "battery state has neither a percentage in [0, 1] nor a charge and "
+      "voltage (percentage " +
+      std::to_string(msg.percentage) + ", charge " + std::to_string(msg.charge) + " Ah, voltage " +
+      std::to_string(msg.voltage) + " V)");
+}
+
+std_msgs::ColorRGBA colorOf(const burrow::exploration::ScoredFrontier& frontier, bool goal) {
+  if (goal) {
+    return rgba(0.0F, 1.0F, 0.2F, 0.9F);
+  }
+  if (!frontier.reachable) {
+    return rgba(0.5F, 0.5F, 0.5F, 0.5F);
+  }
+  if (frontier.affordable) {
+    return rgba(0.1F, 0.4F, 1.0F, 0.8F);
+  }
+  return rgba(1.0F, 0.6F, 0.0F, 0.8F);
+}
+
+void toMarkers(const burrow::exploration::ReplanResult& replan, const burrow::VoxelGrid3& grid,
+               const std::optional<burrow::Vec3>& goal_odom, const burrow::Vec3& base_odom,
+               double stamp, const std::string& frame_id, visualization_msgs::MarkerArray& msg) {
+  using visualization_msgs::Marker;
+  msg.markers.resize(4);
+  for (auto& m : msg.markers) {
+    m.header.stamp = toRosTime(stamp);
+    m.header.frame_id = frame_id;
+    m.pose = geometry_msgs::Pose();
+    m.pose.orientation.w = 1.0;
+    m.points.clear();
+    m.colors.clear();
+    m.action = Marker::ADD;
+  }
+  const double res = grid.empty() ? 0.4 : grid.resolution();
+  Marker& cells = msg.markers[0];
+  cells.ns = "frontier_cells";
+  cells.id = 0;
+  cells.type = Marker::CUBE_LIST;
+  cells.scale.x = cells.scale.y = cells.scale.z = 0.9 * res;
+  cells.color = rgba(1.0F, 1.0F, 1.0F, 1.0F);
+  Marker& goals = msg.markers[1];
+  goals.ns = "frontier_goals";
+  goals.id = 1;
+  goals.type = Marker::SPHERE_LIST;
+  goals.scale.x = goals.scale.y = goals.scale.z = 2.0 * res;
+  goals.color = rgba(1.0F, 1.0F, 1.0F, 1.0F);
+  for (std::size_t i = 0; i < replan.frontiers.size(); ++i) {
+    const auto& f = replan.frontiers[i];
+    const auto color = colorOf(f, replan.best == i);
+    for (const std::uint32_t c : f.cluster.cells) {
+      if (c >= grid.size()) {
+        continue;  // not this grid's cell
+      }
+      cells.points.push_back(point(grid.center(grid.unlinear(c))));
+      cells.colors.push_back(color);
+    }
+    if (f.cluster.goal_odom.allFinite()) {
+      goals.points.push_back(point(f.cluster.goal_odom));
+      goals.colors.push_back(color);
+    }
+  }
+  if (cells.points.empty()) {
+    cells.action = Marker::DELETE;
+  }
+  if (goals.points.empty()) {
+    goals.action = Marker::DELETE;
+  }
+  Marker& goal = msg.markers[2];
+  goal.ns = "mission_goal";
+  goal.id = 2;
+  goal.type = Marker::SPHERE;
+  goal.scale.x = goal.scale.y = goal.scale.z = 0.5;
+  goal.color = rgba(0.0F, 1.0F, 0.2F, 1.0F);
+  goal.action = Marker::DELETE;
+  if (goal_odom && goal_odom->allFinite()) {
+    goal.action = Marker::ADD;
+    goal.pose.position = point(*goal_odom);
+  }
+  Marker& base = msg.markers[3];
+  base.ns = "base";
+  base.id = 3;
+  base.type = Marker::CUBE;
+  base.scale.x = base.scale.y = 0.6;
+  base.scale.z = 0.1;
+  base.color = rgba(1.0F, 1.0F, 0.0F, 0.9F);
+  if (base_odom.allFinite()) {
+    base.pose.position = point(base_odom);
+  } else {
+    base.action = Marker::DELETE;
+  }
+}
+
+void toMessage(const burrow::exploration::MissionOutput& out,
+               const burrow::exploration::Explorer& explorer, double energy_left_j, double stamp,
+               const std::string& frame_id, burrow_msgs::ExplorationStatus& msg) {
+  namespace ex = burrow::exploration;
+  msg.header.stamp = toRosTime(stamp);
+  msg.header.frame_id = frame_id;
+  msg.behaviour = std::string(ex::toString(out.state));
+  msg.outcome = std::string(ex::toString(out.outcome));
+  msg.return_reason = std::string(ex::toString(explorer.mission().returnReason()));
+  const ex::ReplanResult& r = explorer.lastReplan();
+  msg.replan_status = std::string(ex::toString(r.status));
+  msg.has_goal = out.goal_odom.has_value();
+  msg.goal = point(out.goal_odom.value_or(burrow::Vec3::Zero()));
+  msg.goal_mode = std::string(burrow::toString(out.mode));
+  msg.clusters = static_cast<std::uint32_t>(r.frontiers.size());
+  msg.frontier_cells =
+      static_cast<std::uint32_t>(explorer.map().frontiers().frontierCells().size());
+  msg.energy_left_j = energy_left_j;
+  msg.energy_home_j = r.energy_home_j;
+  msg.known_volume_m3 = explorer.map().knownVolumeM3();
+  msg.map_trusted = explorer.map().trusted();
+  const auto& log = explorer.mission().transitions();
+  msg.last_transition.clear();
+  if (!log.empty()) {
+    const auto& t = log.back();
+    msg.last_transition = std::string(ex::toString(t.from)) + " -> " +
+                          std::string(ex::toString(t.to)) + ": " + t.reason;
   }
 }
 

@@ -17,6 +17,13 @@
 #ifdef BURROW_ROS_HAS_TERRAIN
 #include "burrow/terrain/terrain_mapper.hpp"
 #endif
+#ifdef BURROW_ROS_HAS_CONTROL
+#include "burrow/control/flight_controller.hpp"
+#include "burrow/control/rolling_controller.hpp"
+#endif
+#ifdef BURROW_ROS_HAS_EXPLORATION
+#include "burrow/exploration/explorer.hpp"
+#endif
 
 namespace {
 
@@ -584,3 +591,270 @@ TEST(PathConversion, PosesAtTheNodesFacingTheNextOne) {
 #endif
 
 }  // namespace
+
+#ifdef BURROW_ROS_HAS_CONTROL
+namespace {
+
+TEST(RigidBodyConversion, PoseTwistAndBodyRatesFromOdometry) {
+  const burrow_ros::FrameNames frames;
+  const burrow::State s = makeState();
+  nav_msgs::Odometry msg;
+  toMessage(s, frames, msg);
+  msg.twist.twist.angular.x = 0.4;  // a roll rate the planner's State cannot carry
+  msg.twist.twist.angular.y = -0.2;
+  msg.twist.twist.angular.z = 0.3;
+  const auto b = burrow_ros::rigidBodyFromMessage(msg, frames);
+  ASSERT_TRUE(b) << b.error();
+  EXPECT_NEAR(b->stamp_s, s.stamp, 1e-9);
+  EXPECT_TRUE(b->position_m.isApprox(s.position));
+  EXPECT_TRUE(b->velocity_mps.isApprox(s.velocity, 1e-9)) << "rotated into the odometry frame";
+  EXPECT_TRUE(b->angular_velocity_radps.isApprox(burrow::Vec3(0.4, -0.2, 0.3)))
+      << "body rates stay in the body frame";
+  const burrow::State back = b->toState();
+  EXPECT_NEAR(back.roll, s.roll, 1e-9);
+  EXPECT_NEAR(back.pitch, s.pitch, 1e-9);
+  EXPECT_NEAR(back.yaw, s.yaw, 1e-9);
+  EXPECT_TRUE(b->isFinite());
+  EXPECT_TRUE(b->rotor_speed_radps.isZero());
+
+  // The same rejections as the planner's converter.
+  nav_msgs::Odometry bad = msg;
+  bad.pose.pose.position.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(burrow_ros::rigidBodyFromMessage(bad, frames));
+  bad = msg;
+  bad.twist.twist.angular.y = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(burrow_ros::rigidBodyFromMessage(bad, frames));
+  bad = msg;
+  bad.header.frame_id = "map";
+  EXPECT_FALSE(burrow_ros::rigidBodyFromMessage(bad, frames));
+  bad = msg;
+  bad.pose.pose.orientation.w = 0.0;
+  bad.pose.pose.orientation.x = bad.pose.pose.orientation.y = bad.pose.pose.orientation.z = 0.0;
+  EXPECT_FALSE(burrow_ros::rigidBodyFromMessage(bad, frames));
+}
+
+TEST(ControllerTarget, GroundAndCeilingHeightsBecomeOdometryZ) {
+  burrow::PositionTarget t;
+  t.z_control = burrow::ControlMode::Position;
+  t.position = {1.0, 2.0, 0.8};
+  burrow::Clearance c;
+  c.bottom_m = 0.5;
+  c.top_m = 1.5;
+  const double z = 3.0;  // the ground at 2.5, the ceiling at 4.5
+
+  t.z_frame = burrow::ZFrame::Ground;
+  auto r = burrow_ros::withControllerZ(t, z, c);
+  EXPECT_EQ(r.z_frame, burrow::ZFrame::Odometry);
+  EXPECT_NEAR(r.position.z(), 2.5 + 0.8, 1e-12);
+  EXPECT_EQ(r.position.head<2>(), t.position.head<2>());
+
+  t.z_frame = burrow::ZFrame::Ceiling;
+  r = burrow_ros::withControllerZ(t, z, c);
+  EXPECT_EQ(r.z_frame, burrow::ZFrame::Odometry);
+  EXPECT_NEAR(r.position.z(), 4.5 - 0.8, 1e-12);
+
+  // Unknown ground: hold the height, never an invented ground.
+  t.z_frame = burrow::ZFrame::Ground;
+  r = burrow_ros::withControllerZ(t, z, burrow::Clearance{});
+  EXPECT_NEAR(r.position.z(), z, 1e-12);
+
+  // Velocity along z keeps its value; Odometry and Body pass unchanged.
+  t.z_control = burrow::ControlMode::Velocity;
+  t.velocity = {0.0, 0.0, -0.4};
+  r = burrow_ros::withControllerZ(t, z, c);
+  EXPECT_EQ(r.z_frame, burrow::ZFrame::Odometry);
+  EXPECT_DOUBLE_EQ(r.velocity.z(), -0.4);
+  for (const auto f : {burrow::ZFrame::Odometry, burrow::ZFrame::Body}) {
+    t.z_frame = f;
+    t.z_control = burrow::ControlMode::Position;
+    r = burrow_ros::withControllerZ(t, z, c);
+    EXPECT_EQ(r.z_frame, f);
+    EXPECT_DOUBLE_EQ(r.position.z(), 0.8);
+  }
+}
+
+TEST(RotorCommandConversion, ThrottleIsTheFractionOfTheMaximumAndNeverNan) {
+  burrow::vehicle::RotorVector w;
+  w << 0.0, 300.0, 1200.0, std::numeric_limits<double>::quiet_NaN();
+  burrow_msgs::RotorCommand msg;
+  toMessage(w, 600.0, burrow::MobilityMode::Aerial, true, 7.5, "base_link", msg);
+  EXPECT_EQ(msg.header.frame_id, "base_link");
+  EXPECT_NEAR(msg.header.stamp.toSec(), 7.5, 1e-9);
+  EXPECT_EQ(msg.mobility_mode, burrow_msgs::RotorCommand::MOBILITY_AERIAL);
+  EXPECT_TRUE(msg.safe_command);
+  EXPECT_DOUBLE_EQ(msg.max_rotor_speed_radps, 600.0);
+  EXPECT_DOUBLE_EQ(msg.rotor_speed_radps[1], 300.0);
+  EXPECT_DOUBLE_EQ(msg.throttle[0], 0.0);
+  EXPECT_DOUBLE_EQ(msg.throttle[1], 0.5);
+  EXPECT_DOUBLE_EQ(msg.throttle[2], 1.0) << "clamped";
+  EXPECT_DOUBLE_EQ(msg.rotor_speed_radps[3], 0.0) << "NaN goes out as off";
+  EXPECT_DOUBLE_EQ(msg.throttle[3], 0.0);
+  toMessage(w, 600.0, burrow::MobilityMode::Ground, false, 7.5, "base_link", msg);
+  EXPECT_EQ(msg.mobility_mode, burrow_msgs::RotorCommand::MOBILITY_GROUND);
+  EXPECT_FALSE(msg.safe_command);
+}
+
+TEST(ControllerStatusConversion, NamesTheControllersStatusAndSetpoints) {
+  using burrow::control::CommandStatus;
+  using burrow::control::RollingStatus;
+  // Every status has its own snake-case name.
+  std::vector<std::string> names;
+  for (const auto st :
+       {CommandStatus::Ok, CommandStatus::NonFiniteState, CommandStatus::NonFiniteTarget,
+        CommandStatus::UnsupportedFrame, CommandStatus::BadTimeStep}) {
+    names.push_back(burrow_ros::statusName(st));
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"ok", "non_finite_state", "non_finite_target",
+                                             "unsupported_frame", "bad_time_step"}));
+  EXPECT_EQ(burrow_ros::statusName(RollingStatus::NonFiniteState), "non_finite_state");
+  EXPECT_EQ(burrow_ros::statusName(RollingStatus::Ok), "ok");
+
+  // A real flight controller step: hovering, asked to climb.
+  const burrow::vehicle::MultirotorParams vehicle;
+  burrow::control::FlightController flight(vehicle);
+  burrow::vehicle::RigidBodyState state;
+  state.stamp_s = 1.0;
+  state.position_m = {0.0, 0.0, 1.0};
+  burrow::PositionTarget target;
+  target.mobility_mode = burrow::MobilityMode::Aerial;
+  target.position = {0.0, 0.0, 1.5};
+  const auto cmd = flight.update(target, state, 0.005);
+  burrow_msgs::ControllerStatus msg;
+  toMessage(cmd, msg);
+  EXPECT_EQ(msg.status, "ok");
+  EXPECT_TRUE(msg.reason.empty());
+  EXPECT_GT(msg.velocity_setpoint.z, 0.0) << "climbs";
+  EXPECT_GT(msg.collective_thrust_n, vehicle.mass_kg * vehicle.gravity_mps2 * 0.9);
+
+  // A NaN state: the controller's safe command, and the status says so.
+  state.position_m.x() = std::numeric_limits<double>::quiet_NaN();
+  toMessage(flight.update(target, state, 0.005), msg);
+  EXPECT_EQ(msg.status, "non_finite_state");
+  EXPECT_FALSE(msg.reason.empty());
+
+  burrow::control::RollingController rolling(vehicle);
+  state.position_m = {0.0, 0.0, 0.2};
+  target.mobility_mode = burrow::MobilityMode::Ground;
+  target.position = {2.0, 0.0, 0.2};
+  toMessage(rolling.update(target, state, 0.005), msg);
+  EXPECT_EQ(msg.status, "ok");
+  EXPECT_GT(msg.velocity_setpoint.x, 0.0) << "rolls forward to the target";
+  EXPECT_DOUBLE_EQ(msg.velocity_setpoint.y, 0.0);
+}
+
+}  // namespace
+#endif
+
+#ifdef BURROW_ROS_HAS_EXPLORATION
+namespace {
+
+TEST(BatteryConversion, PercentageThenChargeTimesVoltage) {
+  sensor_msgs::BatteryState b;
+  b.present = true;
+  b.percentage = 0.25F;
+  b.charge = std::numeric_limits<float>::quiet_NaN();
+  b.voltage = 15.0F;
+  auto e = burrow_ros::energyFromMessage(b, 360000.0);
+  ASSERT_TRUE(e) << e.error();
+  EXPECT_NEAR(*e, 90000.0, 1e-6);
+
+  b.percentage = std::numeric_limits<float>::quiet_NaN();  // unmeasured
+  b.charge = 2.0F;                                         // Ah
+  e = burrow_ros::energyFromMessage(b, 360000.0);
+  ASSERT_TRUE(e) << e.error();
+  EXPECT_NEAR(*e, 2.0 * 15.0 * 3600.0, 1e-3);
+
+  b.percentage = 1.5F;  // not a fraction: the charge decides
+  e = burrow_ros::energyFromMessage(b, 360000.0);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(*e, 108000.0, 1e-3);
+
+  b.charge = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(burrow_ros::energyFromMessage(b, 360000.0));
+  b.percentage = 0.5F;
+  b.present = false;
+  EXPECT_FALSE(burrow_ros::energyFromMessage(b, 360000.0));
+}
+
+TEST(FrontierMarkers, CellsAndGoalsColouredByClusterAndTheMissionGoal) {
+  const burrow::VoxelGrid3 grid(burrow::Vec3(-1.0, -1.0, 0.0), 0.5, burrow::Index3(8, 4, 2));
+  burrow::exploration::ReplanResult r;
+  r.status = burrow::exploration::ReplanStatus::Ok;
+  auto cluster = [&](std::initializer_list<burrow::Index3> cells, bool reachable, bool affordable) {
+    burrow::exploration::ScoredFrontier f;
+    for (const auto& c : cells) {
+      f.cluster.cells.push_back(static_cast<std::uint32_t>(grid.linear(c)));
+    }
+    f.cluster.goal_odom = grid.center(*cells.begin());
+    f.reachable = reachable;
+    f.affordable = affordable;
+    return f;
+  };
+  r.frontiers.push_back(cluster({{7, 1, 0}, {7, 2, 0}}, true, true));  // the goal
+  r.frontiers.push_back(cluster({{0, 0, 1}}, true, false));            // too expensive
+  r.frontiers.push_back(cluster({{3, 3, 1}, {4, 3, 1}, {5, 3, 1}}, false, false));
+  r.best = 0;
+  const burrow::Vec3 goal = grid.center({7, 1, 0});
+  visualization_msgs::MarkerArray msg;
+  burrow_ros::toMarkers(r, grid, goal, burrow::Vec3::Zero(), 3.0, "odom", msg);
+  ASSERT_EQ(msg.markers.size(), 4U);
+  for (const auto& m : msg.markers) {
+    EXPECT_EQ(m.header.frame_id, "odom");
+    EXPECT_EQ(m.action, visualization_msgs::Marker::ADD) << m.ns;
+  }
+  const auto& cells = msg.markers[0];
+  EXPECT_EQ(cells.ns, "frontier_cells");
+  EXPECT_EQ(cells.type, visualization_msgs::Marker::CUBE_LIST);
+  ASSERT_EQ(cells.points.size(), 6U);
+  ASSERT_EQ(cells.colors.size(), 6U);
+  EXPECT_NEAR(cells.points[0].x, grid.center({7, 1, 0}).x(), 1e-9) << "at the cell centres";
+  EXPECT_NEAR(cells.points[0].y, grid.center({7, 1, 0}).y(), 1e-9);
+  EXPECT_NEAR(cells.scale.x, 0.45, 1e-9);
+  const auto same = [](const std_msgs::ColorRGBA& a, const std_msgs::ColorRGBA& b) {
+    return a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a;
+  };
+  EXPECT_TRUE(same(cells.colors[0], burrow_ros::colorOf(r.frontiers[0], true)));
+  EXPECT_TRUE(same(cells.colors[2], burrow_ros::colorOf(r.frontiers[1], false)));
+  EXPECT_TRUE(same(cells.colors[5], burrow_ros::colorOf(r.frontiers[2], false)));
+  EXPECT_FALSE(same(cells.colors[0], cells.colors[2]));
+  EXPECT_FALSE(same(cells.colors[2], cells.colors[5]));
+  EXPECT_GT(cells.colors[0].g, 0.9F) << "the goal's cluster is green";
+  const auto& goals = msg.markers[1];
+  EXPECT_EQ(goals.ns, "frontier_goals");
+  EXPECT_EQ(goals.points.size(), 3U);
+  EXPECT_EQ(msg.markers[2].ns, "mission_goal");
+  EXPECT_NEAR(msg.markers[2].pose.position.x, goal.x(), 1e-9);
+  EXPECT_EQ(msg.markers[3].ns, "base");
+
+  // No frontiers, no goal: the lists and the goal are deleted (RViz drops the old ones).
+  burrow_ros::toMarkers(burrow::exploration::ReplanResult{}, grid, std::nullopt,
+                        burrow::Vec3::Zero(), 4.0, "odom", msg);
+  EXPECT_EQ(msg.markers[0].action, visualization_msgs::Marker::DELETE);
+  EXPECT_EQ(msg.markers[1].action, visualization_msgs::Marker::DELETE);
+  EXPECT_EQ(msg.markers[2].action, visualization_msgs::Marker::DELETE);
+  EXPECT_TRUE(msg.markers[0].points.empty());
+}
+
+TEST(ExplorationStatusConversion, BehaviourOutcomeAndLastTransition) {
+  // No scan at the base: the mission refuses to start (base not in free space) and says so.
+  burrow::exploration::Explorer explorer(burrow::Vec3(0.0, 0.0, 0.5));
+  burrow::exploration::ExplorerInput in;
+  in.time_s = 1.0;
+  in.position_odom = burrow::Vec3(0.0, 0.0, 0.5);
+  in.energy_left_j = 300000.0;
+  const auto out = explorer.step(in);
+  burrow_msgs::ExplorationStatus msg;
+  toMessage(out, explorer, 300000.0, 1.0, "odom", msg);
+  EXPECT_EQ(msg.header.frame_id, "odom");
+  EXPECT_EQ(msg.behaviour, std::string(burrow::exploration::toString(out.state)));
+  EXPECT_EQ(msg.behaviour, "finished");
+  EXPECT_EQ(msg.outcome, "base_not_free");
+  EXPECT_FALSE(msg.has_goal);
+  EXPECT_DOUBLE_EQ(msg.energy_left_j, 300000.0);
+  EXPECT_DOUBLE_EQ(msg.known_volume_m3, 0.0);
+  EXPECT_TRUE(msg.map_trusted);
+  EXPECT_EQ(msg.last_transition.rfind("start -> ", 0), 0U) << msg.last_transition;
+}
+
+}  // namespace
+#endif

@@ -43,6 +43,22 @@
 #include "burrow/terrain/terrain_map.hpp"
 #endif
 
+#ifdef BURROW_ROS_HAS_CONTROL
+#include <burrow_msgs/ControllerStatus.h>
+#include <burrow_msgs/RotorCommand.h>
+
+#include "burrow/control/flight_controller.hpp"
+#include "burrow/control/rolling_controller.hpp"
+#include "burrow/vehicle/rigid_body.hpp"
+#endif
+
+#ifdef BURROW_ROS_HAS_EXPLORATION
+#include <burrow_msgs/ExplorationStatus.h>
+#include <sensor_msgs/BatteryState.h>
+
+#include "burrow/exploration/explorer.hpp"
+#endif
+
 namespace burrow_ros {
 
 /// A converted value, or why the message was rejected (a sentence for the log).
@@ -176,6 +192,75 @@ void toMessage(const burrow::terrain::TerrainMap& map, double stamp, const std::
 /// last one keeps the previous heading). An empty path gives an empty message.
 void toMessage(std::span<const burrow::PathNode> path, double stamp, const std::string& frame_id,
                nav_msgs::Path& msg);
+#endif
+
+#ifdef BURROW_ROS_HAS_CONTROL
+/// Odometry -> the controllers' rigid-body state (odometry frame = the controllers' world frame):
+/// pose in header.frame_id, the linear twist (child frame, REP 105) rotated into the odometry
+/// frame, the angular twist kept in the body frame [rad/s]. Rotor speeds are not measured: zero.
+/// Rejected as fromMessage(const nav_msgs::Odometry&, const FrameNames&).
+Result<burrow::vehicle::RigidBodyState> rigidBodyFromMessage(const nav_msgs::Odometry& msg,
+                                                             const FrameNames& frames);
+
+/// `target` with its z reference in a frame the controllers take (Odometry or Body): a Ground or
+/// Ceiling position becomes an odometry z through the clearances (burrow::zInOdometry; with the
+/// clearance unknown, `z_odom`: hold the height); a Ground or Ceiling velocity stays the same
+/// vertical velocity, in the odometry frame. Odometry and Body targets are returned unchanged.
+/// @param z_odom current z of the body origin in the odometry frame [m]
+/// @param clearance latest bottom / top clearances [m]
+burrow::PositionTarget withControllerZ(const burrow::PositionTarget& target, double z_odom,
+                                       const burrow::Clearance& clearance);
+
+/// Rotor speed commands -> burrow_msgs/RotorCommand. throttle = speed / max_speed_radps clamped
+/// to [0, 1]; a non-finite speed is sent as 0 (motors off rather than NaN).
+/// @param speed_radps commands [rad/s], RotorVector order (0 FL, 1 RL, 2 RR, 3 FR)
+/// @param max_speed_radps the vehicle's maximum rotor speed [rad/s], > 0
+/// @param frame_id the body frame
+void toMessage(const burrow::vehicle::RotorVector& speed_radps, double max_speed_radps,
+               burrow::MobilityMode mode, bool safe_command, double stamp,
+               const std::string& frame_id, burrow_msgs::RotorCommand& msg);
+
+/// Snake-case name of a controller status for ControllerStatus.status: ok, non_finite_state,
+/// non_finite_target, unsupported_frame, bad_time_step.
+std::string statusName(burrow::control::CommandStatus status);
+std::string statusName(burrow::control::RollingStatus status);
+
+/// The controller's side of a ControllerStatus: status (statusName), reason (the library's
+/// sentence, empty when ok), velocity setpoint (odometry frame [m/s]), collective [N], saturated
+/// (tilt or thrust limited). The node's fields (ages, counters, mode) are left as they are.
+void toMessage(const burrow::control::FlightCommand& command, burrow_msgs::ControllerStatus& msg);
+/// Rolling: velocity_setpoint.x is the forward speed setpoint [m/s] (yawed frame), y and z 0;
+/// saturated is the pitch limit.
+void toMessage(const burrow::control::RollingCommand& command, burrow_msgs::ControllerStatus& msg);
+#endif
+
+#ifdef BURROW_ROS_HAS_EXPLORATION
+/// BatteryState -> remaining energy [J]: `percentage` (0..1) x `capacity_j` when it is finite and
+/// in [0, 1], else `charge` [Ah] x `voltage` [V] x 3600 when both are finite and >= 0. Rejected:
+/// `present` false, or neither usable.
+/// @param capacity_j the battery's usable energy when full [J] (BatteryParams::capacity_j)
+Result<double> energyFromMessage(const sensor_msgs::BatteryState& msg, double capacity_j);
+
+/// Colour of a scored frontier cluster (RGBA): the goal green, affordable blue, reachable but not
+/// affordable (or too little gain) orange, unreachable grey.
+std_msgs::ColorRGBA colorOf(const burrow::exploration::ScoredFrontier& frontier, bool goal);
+
+/// The frontiers of a replan as a MarkerArray in `frame_id` (the odometry frame): id 0 ns
+/// "frontier_cells" CUBE_LIST (each cluster's cells at the cell centres of `grid`, a cube of the
+/// resolution, coloured by colorOf), id 1 ns "frontier_goals" SPHERE_LIST (each cluster's goal,
+/// same colours), id 2 ns "mission_goal" SPHERE at `goal_odom` (DELETE when empty), id 3 ns "base"
+/// CUBE at the base. Empty lists are DELETE. `grid` must be the one of the replan (the cells are
+/// its linear indices): convert right after the Explorer step that replanned.
+void toMarkers(const burrow::exploration::ReplanResult& replan, const burrow::VoxelGrid3& grid,
+               const std::optional<burrow::Vec3>& goal_odom, const burrow::Vec3& base_odom,
+               double stamp, const std::string& frame_id, visualization_msgs::MarkerArray& msg);
+
+/// One Explorer step -> burrow_msgs/ExplorationStatus (header frame `frame_id`, the odometry
+/// frame): behaviour and outcome of `out`, return reason, the last replan and transition of
+/// `explorer`, the energy left [J].
+void toMessage(const burrow::exploration::MissionOutput& out,
+               const burrow::exploration::Explorer& explorer, double energy_left_j, double stamp,
+               const std::string& frame_id, burrow_msgs::ExplorationStatus& msg);
 #endif
 
 /// Rejects a stamp older than `now - max_age_s` or newer than `now + max_age_s` [s]

@@ -22,6 +22,15 @@
 #ifdef BURROW_ROS_HAS_MISSION
 #include "burrow/mission/hybrid_setup.hpp"
 #endif
+#ifdef BURROW_ROS_HAS_CONTROL
+#include "burrow/control/flight_controller.hpp"
+#include "burrow/control/rolling_controller.hpp"
+#include "burrow/vehicle/rigid_body.hpp"
+#endif
+#ifdef BURROW_ROS_HAS_EXPLORATION
+#include "burrow/exploration/battery.hpp"
+#include "burrow/exploration/explorer.hpp"
+#endif
 
 namespace burrow_ros {
 
@@ -58,6 +67,52 @@ burrow::terrain::TerrainMapperParams readTerrainMapperParams(const ros::NodeHand
 /// burrow::config::readHybridSetup over the defaults of HybridSetup.
 /// @throws burrow::ConfigError naming the key and value.
 burrow::mission::HybridSetup readHybridSetup(const ros::NodeHandle& pnh);
+#endif
+
+/// `~<name>` as a double [unit of the name]: `fallback` when absent. @throws burrow::ConfigError
+/// naming the parameter when it is set but not a number, or not finite.
+double readDouble(const ros::NodeHandle& pnh, const std::string& name, double fallback);
+/// `~<name>` as `[x, y, z]`: `fallback` when absent. @throws burrow::ConfigError naming the
+/// parameter for another type or length, or a non-finite value.
+burrow::Vec3 readVec3(const ros::NodeHandle& pnh, const std::string& name,
+                      const burrow::Vec3& fallback);
+
+#ifdef BURROW_ROS_HAS_CONTROL
+/// What controller_node runs: the vehicle's model and both controllers' gains.
+struct ControllerSetup {
+  burrow::vehicle::MultirotorParams vehicle;
+  burrow::control::FlightControllerParams flight;
+  burrow::control::RollingControllerParams rolling;
+};
+
+/// `~vehicle/<field>` for every field of MultirotorParams, `~flight/<field>` for every field of
+/// FlightControllerParams (the per-axis gains as `[x, y, z]`; `~flight/attitude/attitude_per_s2`,
+/// `~flight/attitude/rate_per_s`), `~rolling/<field>` for every field of RollingControllerParams;
+/// same names and SI units as the structs, defaults theirs. Each struct is validated with the
+/// parameter's name as the prefix. @throws burrow::ConfigError naming the parameter and value,
+/// e.g. "/controller/flight.max_tilt_rad must be in (0, pi/2) (got 2)".
+ControllerSetup readControllerSetup(const ros::NodeHandle& pnh);
+#endif
+
+#ifdef BURROW_ROS_HAS_EXPLORATION
+/// What mission_node runs: the explorer and the battery it is given.
+struct ExplorationSetup {
+  burrow::exploration::ExplorerParams explorer;
+  burrow::exploration::BatteryParams battery;
+};
+
+/// The energy model from `~config_file` then `~config`, each a mapping with an optional
+/// `vehicle: {body, energy}` (burrow::config::loadVehicleConfig, the keys of a scenario file's
+/// `vehicle` section); then `~battery/capacity_j`, `~battery/initial_fraction` and
+/// `~explorer/<group>/<field>`: map/{resolution_m, max_range_m, min_range_m, max_cells},
+/// graph/{clearance_m, wheel_height_m, body_height_m, air_cost_factor},
+/// cluster/{max_cluster_extent_m, min_cluster_cells}, score/{gain_range_m, gain_rays, max_gain_m3,
+/// min_gain_m3, gain_weight_per_m3, cost_weight, energy_weight_per_kj, max_air_m},
+/// mission/{push_distance_m, push_exit_distance_m, base_tolerance_m},
+/// return/{ground_speed_mps, air_speed_mps, safety_factor, reserve_j, min_excursion_m}, and
+/// trail_spacing_m, replan_period_s, home_lookahead_m; defaults those of the structs. Validated.
+/// @throws burrow::ConfigError naming the key or parameter and the value.
+ExplorationSetup readExplorationSetup(const ros::NodeHandle& pnh);
 #endif
 
 }  // namespace burrow_ros
