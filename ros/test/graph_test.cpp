@@ -1,15 +1,19 @@
 // Integration tests against a real ROS master (run_with_master.sh starts and stops it): the nodes
 // run as child processes and the test talks to them over topics and services.
 
+#include <burrow_msgs/ControllerStatus.h>
+#include <burrow_msgs/ExplorationStatus.h>
 #include <burrow_msgs/MissionStatus.h>
 #include <burrow_msgs/MobilityService.h>
 #include <burrow_msgs/PlannerStatus.h>
 #include <burrow_msgs/PositionTarget.h>
+#include <burrow_msgs/RotorCommand.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
+#include <sensor_msgs/BatteryState.h>
 #include <signal.h>
 #include <std_msgs/String.h>
 #include <sys/wait.h>
@@ -743,6 +747,274 @@ TEST_F(Graph, HybridNodesLogAndSkipMalformedInput) {
   EXPECT_TRUE(mid.running());
   EXPECT_TRUE(terrain.running());
 }
+
+#ifdef BURROW_ROS_HAS_CONTROL
+TEST_F(Graph, ControllerNodeHoldsASafeCommandUntilStateAndTargetAreFresh) {
+  Child controller({node("controller_node"), "__name:=controller", "_rate_hz:=100.0",
+                    "_max_state_age_s:=0.2", "_max_command_age_s:=0.3", "_status_rate_hz:=20.0",
+                    "_mobility_mode:=aerial"});
+  RosoutWarnings warnings(nh);
+  auto odom = nh.advertise<nav_msgs::Odometry>("odometry", 200);
+  auto target_pub = nh.advertise<burrow_msgs::PositionTarget>("position_target", 10);
+  auto mode_pub = nh.advertise<std_msgs::String>("mobility_mode", 1, /*latch=*/true);
+  Latest<burrow_msgs::RotorCommand> rotors(nh, "rotor_command");
+  Latest<burrow_msgs::ControllerStatus> status(nh, "controller/status");
+  ASSERT_TRUE(connected(odom));
+  ASSERT_TRUE(connected(target_pub));
+  ASSERT_TRUE(connected(mode_pub));
+  std::this_thread::sleep_for(300ms);
+  const burrow::vehicle::MultirotorParams vehicle;  // the node's defaults
+  const double hover = vehicle.hoverRotorSpeedRadps();
+
+  // Nothing yet: every rotor at hover speed (the flight controller's answer to no state), said so.
+  ASSERT_TRUE(spinUntil([&] { return rotors.msg && status.msg; }, 20s));
+  EXPECT_TRUE(rotors.msg->safe_command);
+  EXPECT_EQ(status.msg->status, "no_state");
+  EXPECT_TRUE(status.msg->safe_command);
+  EXPECT_EQ(status.msg->mobility_mode, "aerial");
+  EXPECT_EQ(rotors.msg->mobility_mode, burrow_msgs::RotorCommand::MOBILITY_AERIAL);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(rotors.msg->rotor_speed_radps[i], hover, 1e-6 * hover);
+    EXPECT_GT(rotors.msg->throttle[i], 0.0);
+    EXPECT_LT(rotors.msg->throttle[i], 1.0);
+  }
+  ASSERT_TRUE(spinUntil([&] { return warnings.has("controller", "safe command (no_state)"); }, 5s));
+
+  // Fresh odometry, hovering at 1 m, but no target: hold where it is.
+  const burrow::Vec3 p(0.0, 0.0, 1.0);
+  OdometryStream stream(odom, [&](double) { return p; });
+  const auto feed = [&](const std::function<bool()>& done, std::chrono::duration<double> timeout,
+                        const std::function<void()>& also) {
+    return spinUntil(
+        [&] {
+          stream.publish(ros::Time::now());
+          also();
+          return spinUntil(done, 20ms);
+        },
+        timeout);
+  };
+  const auto nothing = [] {};
+  ASSERT_TRUE(feed([&] { return status.msg->status == "no_command"; }, 10s, nothing))
+      << status.msg->status;
+  EXPECT_TRUE(status.msg->safe_command);
+  EXPECT_GE(status.msg->state_age_s, 0.0);
+  EXPECT_LT(status.msg->state_age_s, 0.2);
+  EXPECT_LT(status.msg->command_age_s, 0.0) << "none yet";
+
+  // A target 1 m above: the controller tracks it, all four rotors above hover speed.
+  burrow_msgs::PositionTarget climb;
+  climb.header.frame_id = "odom";
+  climb.mobility_mode = burrow_msgs::PositionTarget::MOBILITY_AERIAL;
+  climb.xy_frame = burrow_msgs::PositionTarget::FRAME_ODOMETRY;
+  climb.z_frame = burrow_msgs::PositionTarget::Z_ODOMETRY;
+  climb.position.z = 2.0;
+  const auto send_climb = [&] {
+    climb.header.stamp = ros::Time::now();
+    target_pub.publish(climb);
+  };
+  ASSERT_TRUE(feed([&] { return status.msg->status == "ok" && !rotors.msg->safe_command; }, 10s,
+                   send_climb))
+      << status.msg->status << ": " << status.msg->reason;
+  EXPECT_FALSE(status.msg->safe_command);
+  EXPECT_GT(status.msg->velocity_setpoint.z, 0.0) << "climbs";
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(rotors.msg->rotor_speed_radps[i], hover) << "rotor " << i;
+  }
+  const auto ok_cycles = status.msg->cycles;
+
+  // The target stops coming: after ~max_command_age_s it holds the position again.
+  ASSERT_TRUE(feed([&] { return status.msg->status == "stale_command"; }, 5s, nothing))
+      << status.msg->status;
+  EXPECT_TRUE(rotors.msg->safe_command);
+  EXPECT_GT(status.msg->cycles, ok_cycles);
+  EXPECT_GT(status.msg->safe_cycles, 0U);
+
+  // NaN odometry: no tracking on it, the safe command at once.
+  nav_msgs::Odometry nan_odom;
+  burrow_ros::toMessage(burrow::State{.stamp = ros::Time::now().toSec(), .position = p}, {},
+                        nan_odom);
+  nan_odom.pose.pose.position.z = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        send_climb();
+        nan_odom.header.stamp = ros::Time::now();
+        odom.publish(nan_odom);
+        return spinUntil([&] { return status.msg->status == "bad_state"; }, 50ms);
+      },
+      5s))
+      << status.msg->status;
+  EXPECT_TRUE(rotors.msg->safe_command);
+  EXPECT_NE(status.msg->reason.find("not finite"), std::string::npos) << status.msg->reason;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(std::isfinite(rotors.msg->rotor_speed_radps[i]));
+  }
+  // Good odometry again: tracking resumes. Then the odometry stops (the target still comes):
+  // after ~max_state_age_s the state is stale.
+  ASSERT_TRUE(feed([&] { return status.msg->status == "ok"; }, 10s, send_climb))
+      << status.msg->status;
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        send_climb();
+        return spinUntil([&] { return status.msg->status == "stale_state"; }, 20ms);
+      },
+      5s))
+      << status.msg->status;
+  EXPECT_TRUE(rotors.msg->safe_command);
+  EXPECT_GT(status.msg->state_age_s, 0.2);
+
+  // Rolling (the mobility services' mode): the rolling controller drives to a target ahead.
+  std_msgs::String ground;
+  ground.data = "ground";
+  mode_pub.publish(ground);
+  const burrow::Vec3 floor(0.0, 0.0, 0.2);
+  OdometryStream rolling_stream(odom, [&](double) { return floor; });
+  burrow_msgs::PositionTarget ahead = climb;
+  ahead.mobility_mode = burrow_msgs::PositionTarget::MOBILITY_GROUND;
+  ahead.position.x = 3.0;
+  ahead.position.z = 0.2;
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        rolling_stream.publish(ros::Time::now());
+        ahead.header.stamp = ros::Time::now();
+        target_pub.publish(ahead);
+        return spinUntil(
+            [&] {
+              return status.msg->mobility_mode == "ground" && status.msg->status == "ok" &&
+                     rotors.msg->mobility_mode == burrow_msgs::RotorCommand::MOBILITY_GROUND;
+            },
+            20ms);
+      },
+      10s))
+      << status.msg->mobility_mode << " " << status.msg->status;
+  EXPECT_GT(status.msg->velocity_setpoint.x, 0.0) << "rolls forward";
+  EXPECT_FALSE(rotors.msg->safe_command);
+  EXPECT_TRUE(controller.running());
+}
+
+TEST_F(Graph, ControllerNodeRejectsBadParameters) {
+  // A clear error naming the parameter, and the node exits instead of flying with it.
+  Child bad({node("controller_node"), "__name:=controller_bad", "_flight/max_tilt_rad:=2.0"});
+  const bool exited = spinUntil([&] { return !bad.running(); }, 20s);
+  EXPECT_TRUE(exited);
+  Child bad_rate({node("controller_node"), "__name:=controller_rate", "_rate_hz:=-5"});
+  EXPECT_TRUE(spinUntil([&] { return !bad_rate.running(); }, 20s));
+}
+
+#endif
+
+#ifdef BURROW_ROS_HAS_EXPLORATION
+TEST_F(Graph, MissionNodeExploresTheTunnelAndShowsTheFrontiers) {
+  Child mission({node("mission_node"), "__name:=mission", "_rate_hz:=5.0", "_max_cloud_age_s:=5.0",
+                 "_explorer/replan_period_s:=0.0", "_explorer/map/max_range_m:=10.0"});
+  auto odom = nh.advertise<nav_msgs::Odometry>("odometry", 200);
+  auto cloud = nh.advertise<sensor_msgs::PointCloud2>("cloud", 2);
+  auto battery = nh.advertise<sensor_msgs::BatteryState>("battery", 2);
+  auto command = nh.advertise<std_msgs::String>("mission/command", 2);
+  Latest<geometry_msgs::PoseStamped> goal(nh, "mission_goal");
+  Latest<burrow_msgs::ExplorationStatus> status(nh, "mission/status");
+  Latest<visualization_msgs::MarkerArray> frontiers(nh, "mission/frontiers");
+  std::vector<std::string> behaviours;
+  auto behaviour_sub = nh.subscribe<std_msgs::String>(
+      "mission/behaviour", 20,
+      [&](const std_msgs::String::ConstPtr& m) { behaviours.push_back(m->data); });
+  ASSERT_TRUE(connected(odom));
+  ASSERT_TRUE(connected(cloud));
+  ASSERT_TRUE(connected(battery));
+  ASSERT_TRUE(connected(command));
+  ASSERT_TRUE(spinUntil([&] { return !behaviours.empty(); }, 20s)) << "latched ~behaviour";
+  EXPECT_EQ(behaviours.front(), "start");
+  std::this_thread::sleep_for(300ms);
+
+  // The vehicle stands at the base in a 3 m wide tunnel along x, the LIDAR 0.5 m above the floor.
+  // A dome of beams (+-80 deg) sees the floor and the roof around the vehicle, so the only
+  // frontiers are down the tunnel, where the map's range ends (a VLP-16's +-15 deg would leave
+  // unknown cells just above the vehicle: a frontier 1 m away).
+  burrow::SyntheticScene scene;
+  scene.tunnel_width_m = 3.0;
+  burrow::LidarModel dome;
+  dome.rings = 64;
+  dome.min_elevation_rad = -80.0 * M_PI / 180.0;
+  dome.max_elevation_rad = 80.0 * M_PI / 180.0;
+  dome.azimuth_steps = 720;
+  const burrow::Vec3 p(0.0, 0.0, 0.5);
+  OdometryStream stream(odom, [&](double) { return p; });
+  const auto feed = [&](const std::function<bool()>& done, std::chrono::duration<double> timeout) {
+    return spinUntil(
+        [&] {
+          const ros::Time now = ros::Time::now();
+          stream.publish(now);
+          sensor_msgs::PointCloud2 msg;
+          burrow_ros::toMessage(burrow::syntheticScan(scene, burrow::makeYawTransform(0.0, p), dome,
+                                                      1, now.toSec() - 0.02),
+                                "velodyne", msg);
+          cloud.publish(msg);
+          return spinUntil(done, 100ms);
+        },
+        timeout);
+  };
+  ASSERT_TRUE(feed(
+      [&] {
+        return goal.msg && status.msg && status.msg->behaviour == "transition_to_frontier" &&
+               frontiers.msg;
+      },
+      60s))
+      << "behaviour " << (status.msg ? status.msg->behaviour : std::string("no status"))
+      << ", replan " << (status.msg ? status.msg->replan_status : std::string());
+  // The goal: a frontier down the tunnel, in the odometry frame, for the mid-level planner.
+  EXPECT_EQ(goal.msg->header.frame_id, "odom");
+  EXPECT_GT(std::abs(goal.msg->pose.position.x), 3.0);
+  EXPECT_LT(std::abs(goal.msg->pose.position.y), 1.5) << "inside the tunnel";
+  EXPECT_TRUE(status.msg->has_goal);
+  EXPECT_EQ(status.msg->replan_status, "ok");
+  EXPECT_GT(status.msg->clusters, 0U);
+  EXPECT_GT(status.msg->frontier_cells, 0U);
+  EXPECT_GT(status.msg->known_volume_m3, 10.0);
+  EXPECT_EQ(status.msg->goal_mode, "ground");
+  EXPECT_EQ(behaviours.back(), "transition_to_frontier");
+  // The frontiers for RViz: cells at the ends of the observed tunnel, the goal green.
+  ASSERT_EQ(frontiers.msg->markers.size(), 4U);
+  const auto& cells = frontiers.msg->markers[0];
+  EXPECT_EQ(cells.ns, "frontier_cells");
+  EXPECT_EQ(cells.header.frame_id, "odom");
+  EXPECT_EQ(cells.action, visualization_msgs::Marker::ADD);
+  ASSERT_FALSE(cells.points.empty());
+  ASSERT_EQ(cells.colors.size(), cells.points.size());
+  EXPECT_TRUE(std::any_of(cells.colors.begin(), cells.colors.end(),
+                          [](const std_msgs::ColorRGBA& c) { return c.g > 0.9F && c.r < 0.1F; }))
+      << "the goal's cluster is green";
+  for (const auto& q : cells.points) {
+    EXPECT_LT(std::abs(q.y), 1.5 + 0.4) << "frontier cells lie in the tunnel";
+  }
+  EXPECT_EQ(frontiers.msg->markers[2].ns, "mission_goal");
+  EXPECT_NEAR(frontiers.msg->markers[2].pose.position.x, goal.msg->pose.position.x, 1e-6);
+
+  // A measured battery lowers the model's charge.
+  sensor_msgs::BatteryState b;
+  b.present = true;
+  b.percentage = 0.5F;
+  b.charge = b.voltage = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(feed(
+      [&] {
+        battery.publish(b);
+        return status.msg->energy_left_j <= 0.5 * 360000.0 + 1e-6;
+      },
+      10s))
+      << status.msg->energy_left_j;
+
+  // The operator calls it back: return to base (the vehicle is there), land, finish.
+  std_msgs::String back;
+  back.data = "return_home";
+  command.publish(back);
+  ASSERT_TRUE(feed([&] { return status.msg->behaviour == "finished"; }, 30s))
+      << status.msg->behaviour << " " << status.msg->last_transition;
+  EXPECT_EQ(status.msg->outcome, "returned");
+  EXPECT_EQ(status.msg->return_reason, "commanded");
+  EXPECT_NE(std::find(behaviours.begin(), behaviours.end(), "return_to_base"), behaviours.end());
+  EXPECT_EQ(behaviours.back(), "finished");
+  EXPECT_NEAR(goal.msg->pose.position.x, p.x(), 0.5) << "the last goal: stay at the base";
+  EXPECT_TRUE(mission.running());
+}
+#endif
 
 TEST_F(Graph, SimNodeDrivesThePlannerThroughACorridor) {
   // Simulated time for everything started from here on.
