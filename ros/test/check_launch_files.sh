@@ -42,6 +42,17 @@ check "${launch}/sim.launch" /mid_level_planner /terrain -- hybrid:=true terrain
   mobility:=true 'goal:=[11.0, 0.0, 0.3]'
 check "${launch}/vehicle.launch" /mid_level_planner /terrain /local_mapper -- hybrid:=true \
   terrain:=true mapper:=true
+check "${launch}/vehicle.launch" /mid_level_planner /controller /mission -- hybrid:=true \
+  controller:=true explore:=true
+check "${launch}/vehicle.launch" /mobility_services /controller -- controller:=true
+check "${launch}/sim.launch" /mid_level_planner /mission -- hybrid:=true explore:=true
+# The exploration mission needs the mid-level planner, which consumes its goals.
+for f in sim.launch vehicle.launch; do
+  if roslaunch --nodes "${launch}/${f}" explore:=true | grep -qx /mission; then
+    echo "check_launch_files: ${f} explore:=true without hybrid launches mission_node" >&2
+    exit 1
+  fi
+done
 # A hybrid graph never runs the stand-alone mobility services beside the embedded ones.
 for f in sim.launch vehicle.launch; do
   if roslaunch --nodes "${launch}/${f}" hybrid:=true mobility:=true | grep -qx /mobility_services; then
