@@ -102,7 +102,7 @@ function(burrow_link_interface_tests)
                 burrow_mobility burrow_navigation burrow_terrain burrow_mission burrow_vehicle
                 burrow_estimation burrow_exploration burrow_control burrow_config burrow_ros)
   set(nodes local_planner_node mobility_services_node local_mapper_node terrain_node
-            mid_level_planner_node)
+            mid_level_planner_node controller_node mission_node)
   string(REPLACE ";" "," forbidden_targets "${BURROW_SIMULATOR_TARGETS}")
   string(REPLACE ";" "," forbidden_libraries "${BURROW_SIMULATOR_LIBRARIES}")
   foreach(t IN LISTS libraries nodes ITEMS burrow_scenario sim_node)
