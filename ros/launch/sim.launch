@@ -16,8 +16,6 @@
   <arg name="goal" default="" doc="hybrid: mission goal [x, y, z] in odom, e.g. goal:=&quot;[11, 0, 0.3]&quot; (empty: wait for a geometry_msgs/PoseStamped on mission_goal; until it comes the mid-level planner holds the vehicle)"/>
   <arg name="hybrid_config" default="$(find burrow_ros)/config/mid_level_planner.yaml" doc="the hybrid: section (docs/scenarios.md)"/>
   <arg name="terrain" default="false" doc="also run terrain_node (traversability grid)"/>
-  <arg name="explore" default="false" doc="hybrid: run mission_node (frontier exploration); leave goal empty, the mission's goals go to mission_goal"/>
-  <arg name="mission_config" default="$(find burrow_ros)/config/mission.yaml"/>
   <arg name="rviz" default="false"/>
   <arg name="hold" default="$(arg rviz)" doc="after the run keep the graph up with the result latched on /sim/status (default with rviz); false: the launch ends with the run"/>
   <param name="/use_sim_time" value="true"/>
@@ -46,10 +44,6 @@
     <!-- one cycle per cloud: the lockstep simulator waits for the setpoint of each cloud -->
     <param name="rate_hz" value="0"/>
     <param name="synchronous_inputs" value="$(arg lockstep)"/>
-    <remap from="cloud" to="velodyne_points"/>
-  </node>
-  <node if="$(eval arg('explore') and arg('hybrid'))" pkg="burrow_ros" type="mission_node" name="mission" output="screen">
-    <rosparam command="load" file="$(arg mission_config)"/>
     <remap from="cloud" to="velodyne_points"/>
   </node>
   <node if="$(arg terrain)" pkg="burrow_ros" type="terrain_node" name="terrain" output="screen">

@@ -45,14 +45,11 @@ check "${launch}/vehicle.launch" /mid_level_planner /terrain /local_mapper -- hy
 check "${launch}/vehicle.launch" /mid_level_planner /controller /mission -- hybrid:=true \
   controller:=true explore:=true
 check "${launch}/vehicle.launch" /mobility_services /controller -- controller:=true
-check "${launch}/sim.launch" /mid_level_planner /mission -- hybrid:=true explore:=true
 # The exploration mission needs the mid-level planner, which consumes its goals.
-for f in sim.launch vehicle.launch; do
-  if roslaunch --nodes "${launch}/${f}" explore:=true | grep -qx /mission; then
-    echo "check_launch_files: ${f} explore:=true without hybrid launches mission_node" >&2
-    exit 1
-  fi
-done
+if roslaunch --nodes "${launch}/vehicle.launch" explore:=true | grep -qx /mission; then
+  echo "check_launch_files: vehicle.launch explore:=true without hybrid launches mission_node" >&2
+  exit 1
+fi
 # A hybrid graph never runs the stand-alone mobility services beside the embedded ones.
 for f in sim.launch vehicle.launch; do
   if roslaunch --nodes "${launch}/${f}" hybrid:=true mobility:=true | grep -qx /mobility_services; then
