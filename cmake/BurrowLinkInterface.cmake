@@ -100,7 +100,8 @@ function(burrow_link_interface_tests)
   find_program(BURROW_NM NAMES nm)
   set(libraries burrow_core burrow_cloud burrow_io burrow_primitives burrow_planning burrow_mapping
                 burrow_mobility burrow_navigation burrow_terrain burrow_mission burrow_vehicle
-                burrow_estimation burrow_exploration burrow_control burrow_sysid burrow_config burrow_ros)
+                burrow_estimation burrow_exploration burrow_control burrow_sysid burrow_config
+                burrow_ros)
   set(nodes local_planner_node mobility_services_node local_mapper_node terrain_node
             mid_level_planner_node controller_node mission_node)
   string(REPLACE ";" "," forbidden_targets "${BURROW_SIMULATOR_TARGETS}")

@@ -193,8 +193,8 @@ std::string metricsText(const sysid::StepResult& r) {
     return "failed: " + r.failure;
   }
   const auto& m = r.metrics;
-  return fmt::format("rise {:.3f} s, overshoot {:.1f} %, settling {}, ss error {:.4g}", m.rise_time_s,
-                     100.0 * m.overshoot,
+  return fmt::format("rise {:.3f} s, overshoot {:.1f} %, settling {}, ss error {:.4g}",
+                     m.rise_time_s, 100.0 * m.overshoot,
                      m.settled ? fmt::format("{:.3f} s", m.settling_time_s) : "not settled",
                      m.steady_state_error);
 }
@@ -229,9 +229,9 @@ bool writeStepPng(const std::string& path, const sysid::StepResult& before,
   if (after) {
     lines.push_back({&after->time_s, &after->response, kBlue, 1.8, false});
   }
-  const Axes a = makeAxes(80, 60, 780, 300, lines,
-                          std::pair{std::min(before.initial, before.final),
-                                    std::max(before.initial, before.final)});
+  const Axes a = makeAxes(
+      80, 60, 780, 300, lines,
+      std::pair{std::min(before.initial, before.final), std::max(before.initial, before.final)});
   cairo_select_font_face(c.cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
   drawText(c.cr, 80, 24,
            fmt::format("Step test {} ({}, {} floor, step {:g})", before.test.name,
@@ -240,8 +240,8 @@ bool writeStepPng(const std::string& path, const sysid::StepResult& before,
   cairo_select_font_face(c.cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   drawFrame(c.cr, a, unitOf(before.test.kind), "time from the step [s]");
   drawLines(c.cr, a, lines);
-  drawText(c.cr, 80, 410,
-           (after ? "hand-tuned: " : "") + metricsText(before), after ? kOrange : kBlue);
+  drawText(c.cr, 80, 410, (after ? "hand-tuned: " : "") + metricsText(before),
+           after ? kOrange : kBlue);
   if (after) {
     drawText(c.cr, 80, 430, "found: " + metricsText(*after), kBlue);
   }
@@ -449,8 +449,9 @@ int runSysid(const SysidOptions& o) {
   const control::RollingControllerParams defaults;
   const control::RollingControllerParams hand_tuned = sysid::handTunedRollingGains();
   if (o.steps && !o.search) {
-    md += "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
-          "| steady-state error | late RMS error | ITAE | |\n|---|---|---|---|---|---|---|---|---|\n";
+    md +=
+        "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
+        "| steady-state error | late RMS error | ITAE | |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const sysid::StepTest& t : sysid::tuningProcedure()) {
       const sysid::StepResult r = sysid::runStepTest(t, defaults);
       md += metricsRow("default", r);
@@ -471,8 +472,9 @@ int runSysid(const SysidOptions& o) {
         "excesses + {:g} × |Δ log gains|². Stages in the thesis's order, each starting from the "
         "earlier stages' found gains.\n\n",
         so.range_factor, so.max_evaluations_per_stage, so.violation_weight, so.regularisation);
-    md += "| stage | specs | gains (start → found) | J | spec met | evaluations |\n"
-          "|---|---|---|---|---|---|\n";
+    md +=
+        "| stage | specs | gains (start → found) | J | spec met | evaluations |\n"
+        "|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < r.stages.size(); ++k) {
       const sysid::StageResult& s = r.stages[k];
       std::string gains;
@@ -524,14 +526,14 @@ int runSysid(const SysidOptions& o) {
     }
     std::string sets;
     const auto& f = r.found;
-    for (const auto& [name, value] :
-         {std::pair{"position_gain_per_s", f.position_gain_per_s},
-          {"yaw_p_gain_per_s2", f.yaw_p_gain_per_s2}, {"yaw_d_gain_per_s", f.yaw_d_gain_per_s},
-          {"velocity_gain_per_s", f.velocity_gain_per_s},
-          {"velocity_i_gain_per_s2", f.velocity_i_gain_per_s2},
-          {"pitch_p_gain_per_s2", f.pitch_p_gain_per_s2},
-          {"pitch_d_gain_per_s", f.pitch_d_gain_per_s},
-          {"pitch_i_gain_per_s3", f.pitch_i_gain_per_s3}}) {
+    for (const auto& [name, value] : {std::pair{"position_gain_per_s", f.position_gain_per_s},
+                                      {"yaw_p_gain_per_s2", f.yaw_p_gain_per_s2},
+                                      {"yaw_d_gain_per_s", f.yaw_d_gain_per_s},
+                                      {"velocity_gain_per_s", f.velocity_gain_per_s},
+                                      {"velocity_i_gain_per_s2", f.velocity_i_gain_per_s2},
+                                      {"pitch_p_gain_per_s2", f.pitch_p_gain_per_s2},
+                                      {"pitch_d_gain_per_s", f.pitch_d_gain_per_s},
+                                      {"pitch_i_gain_per_s3", f.pitch_i_gain_per_s3}}) {
       sets += fmt::format("--set vehicle.dynamics.rolling.{}={:.5g} ", name, value);
       report["found_gains"][name] = value;
     }
@@ -579,13 +581,13 @@ void registerSysidCommand(CLI::App& app, Action& action) {
   cmd->add_option("--time-scale", o->columns.time_scale,
                   "hover log: the time column times this is seconds (1e-9 for rostopic's %time)")
       ->check(positiveNumber());
-  cmd->add_option("--max-vz", o->rating.max_vertical_speed_mps,
-                  "hover: |v_z| at most this [m/s]")
+  cmd->add_option("--max-vz", o->rating.max_vertical_speed_mps, "hover: |v_z| at most this [m/s]")
       ->check(numberInRange(1e-6, 10.0));
   cmd->add_option("--min-height", o->rating.min_height_m,
                   "hover: at least this above the log's lowest altitude [m]")
       ->check(numberInRange(0.0, 1000.0));
-  cmd->add_option("--min-segment", o->rating.min_segment_s, "hover: segments at least this long [s]")
+  cmd->add_option("--min-segment", o->rating.min_segment_s,
+                  "hover: segments at least this long [s]")
       ->check(numberInRange(1e-3, 3600.0));
   cmd->add_flag("--steps", o->steps,
                 "run the tuning procedure's step tests with the default rolling gains");

@@ -260,9 +260,9 @@ RollingCommand RollingController::updatePitch(double pitch_setpoint_rad,
     yaw_setpoint_ = yaw;
     have_yaw_setpoint_ = true;
   }
-  const double m_z = vehicle_.inertia_kgm2.z() *
-                     (params_.yaw_p_gain_per_s2 * angleDifference(yaw_setpoint_, yaw) -
-                      params_.yaw_d_gain_per_s * yaw_rate);
+  const double m_z =
+      vehicle_.inertia_kgm2.z() * (params_.yaw_p_gain_per_s2 * angleDifference(yaw_setpoint_, yaw) -
+                                   params_.yaw_d_gain_per_s * yaw_rate);
   RollingCommand c = pitchAndMix(r, pitch, state.angular_velocity_radps.y(), pitch_sp, m_z,
                                  status == RollingStatus::BadTimeStep ? 0.0 : dt_s);
   c.status = status;

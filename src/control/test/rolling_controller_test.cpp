@@ -320,7 +320,8 @@ TEST(RollingControllerParams, BadGainsNameTheField) {
   p.yaw_d_gain_per_s = -1.0;
   expectField(p, "yaw_d_gain_per_s");
   p = {};
-  p.pitch_i_gain_per_s3 = 2.0 * p.pitch_p_gain_per_s2 * p.pitch_d_gain_per_s;  // > k_p k_d: unstable
+  p.pitch_i_gain_per_s3 =
+      2.0 * p.pitch_p_gain_per_s2 * p.pitch_d_gain_per_s;  // > k_p k_d: unstable
   expectField(p, "pitch_i_gain_per_s3");
   p = {};
   p.max_pitch_rad = 2.0;

@@ -33,7 +33,8 @@ std::vector<Variable> variables(StepTestKind kind) {
     case StepTestKind::Pitch: {
       Variable ratio{"pitch_i_ratio",
                      [](const P& p) {
-                       return p.pitch_i_gain_per_s3 / (p.pitch_p_gain_per_s2 * p.pitch_d_gain_per_s);
+                       return p.pitch_i_gain_per_s3 /
+                              (p.pitch_p_gain_per_s2 * p.pitch_d_gain_per_s);
                      },
                      [](P& p, double v) {
                        p.pitch_i_gain_per_s3 = v * p.pitch_p_gain_per_s2 * p.pitch_d_gain_per_s;

@@ -65,7 +65,7 @@ HoverLog simulateHoverFlight(const HoverFlightOptions& o) {
   constexpr double kD = 0.3;
   constexpr double kI = 0.15;
   constexpr double kTakeOffRate = 0.25;  // [1/s]
-  constexpr double kPilotRate = 0.02;  // the pilot reacts every 20 ms
+  constexpr double kPilotRate = 0.02;    // the pilot reacts every 20 ms
   double u_i = 0.0;
   double stick = 0.0;
   double u = 0.0;
@@ -92,7 +92,8 @@ HoverLog simulateHoverFlight(const HoverFlightOptions& o) {
         u_i = std::clamp(u_i + kI * e * kPilotRate, 0.0, 1.0);
       }
       stick = decay * stick + o.stick_noise * std::sqrt(1.0 - decay * decay) * noise();
-      u = std::clamp(u_i + kP * e + kD * (vz_sp - s.velocity_mps.z()) + (landed ? 0.0 : stick), 0.0, 1.0);
+      u = std::clamp(u_i + kP * e + kD * (vz_sp - s.velocity_mps.z()) + (landed ? 0.0 : stick), 0.0,
+                     1.0);
       const double speed = o.vehicle.rotorSpeedForThrust(u * o.vehicle.maxRotorThrustN());
       body.setRotorCommands(vehicle::RotorVector::Constant(speed));
     }

@@ -1,5 +1,7 @@
 #include "burrow/sysid/hover_log.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <istream>
 #include <optional>
 #include <ostream>
-
-#include <fmt/format.h>
 
 namespace burrow::sysid {
 namespace {
@@ -99,8 +99,8 @@ std::expected<HoverLog, std::string> parseHoverLogCsv(std::istream& in, std::str
   Column vz{&columns.vertical_velocity, find(columns.vertical_velocity)};
   for (const Column* c : {&time, &thrust, &altitude}) {
     if (!c->index) {
-      return error(line_number, fmt::format("header: no column '{}' (the header is '{}')",
-                                            *c->name, trim(line)));
+      return error(line_number, fmt::format("header: no column '{}' (the header is '{}')", *c->name,
+                                            trim(line)));
     }
   }
   HoverLog log;
@@ -118,8 +118,9 @@ std::expected<HoverLog, std::string> parseHoverLogCsv(std::istream& in, std::str
     }
     const std::vector<std::string_view> fields = split(line);
     if (fields.size() < needed) {
-      return error(line_number, fmt::format("expected at least {} fields as the header says, got {}",
-                                            needed, fields.size()));
+      return error(line_number,
+                   fmt::format("expected at least {} fields as the header says, got {}", needed,
+                               fields.size()));
     }
     const auto value = [&](const Column& c) -> std::expected<double, std::string> {
       const std::string_view text = fields[*c.index];

@@ -107,11 +107,13 @@ StepResult runRolling(const StepTest& test, control::RollingControllerParams gai
   const double reach =
       std::abs(test.step) + 2.0 * gains.max_speed_mps * (test.duration_s + kRunUp_s);
   const double travel = test.kind == StepTestKind::Position ? std::abs(test.step) + 1.0 : reach;
-  const auto ground = makeGround(test.floor, Vec2(-2.0, -travel - 1.0), Vec2(travel + 2.0, travel + 1.0));
+  const auto ground =
+      makeGround(test.floor, Vec2(-2.0, -travel - 1.0), Vec2(travel + 2.0, travel + 1.0));
   control::DynamicVehicle vehicle(p, ground.get());
   State start;
   const double sag = p.multirotor.mass_kg * p.multirotor.gravity_mps2 *
-                     (1.0 - gains.thrust_fraction_of_weight) / (2.0 * p.wheels.normal_stiffness_n_per_m);
+                     (1.0 - gains.thrust_fraction_of_weight) /
+                     (2.0 * p.wheels.normal_stiffness_n_per_m);
   start.position = Vec3(0.0, 0.0, p.wheels.radius_m - sag + test.floor.bump_height_m);
   vehicle.reset(start, MobilityMode::Ground);
   const double dt = setup.sample_period_s;

@@ -1,11 +1,11 @@
 #include "burrow/sysid/thrust_rating.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "burrow/core/validation.hpp"
 
@@ -89,10 +89,11 @@ std::expected<ThrustRatingEstimate, std::string> estimateThrustRating(
       while (hi < n && s[hi].time_s - s[i].time_s <= half) {
         ++hi;
       }
-      e.vertical_velocity_mps[i] =
-          hi - lo >= 2 ? slope(lo, hi, [&](std::size_t k) { return s[k].time_s; },
-                               [&](std::size_t k) { return s[k].altitude_m; })
-                       : 0.0;
+      e.vertical_velocity_mps[i] = hi - lo >= 2
+                                       ? slope(
+                                             lo, hi, [&](std::size_t k) { return s[k].time_s; },
+                                             [&](std::size_t k) { return s[k].altitude_m; })
+                                       : 0.0;
     }
   }
   double ground = s[0].altitude_m;
@@ -139,9 +140,11 @@ std::expected<ThrustRatingEstimate, std::string> estimateThrustRating(
       }
       g.mean_thrust_command = su / static_cast<double>(j - i);
       g.mean_altitude_m = sz / static_cast<double>(j - i);
-      g.mean_acceleration_mps2 = slope(i, j, [&](std::size_t k) { return s[k].time_s; },
-                                       [&](std::size_t k) { return e.vertical_velocity_mps[k]; });
-      g.thrust_rating = g.mean_thrust_command / (1.0 + g.mean_acceleration_mps2 / options.gravity_mps2);
+      g.mean_acceleration_mps2 = slope(
+          i, j, [&](std::size_t k) { return s[k].time_s; },
+          [&](std::size_t k) { return e.vertical_velocity_mps[k]; });
+      g.thrust_rating =
+          g.mean_thrust_command / (1.0 + g.mean_acceleration_mps2 / options.gravity_mps2);
       e.segments.push_back(g);
     }
     i = j;
@@ -194,9 +197,9 @@ std::expected<ThrustRatingEstimate, std::string> estimateThrustRating(
     var += (b - block_mean) * (b - block_mean);
   }
   const std::size_t dof = blocks.size() - 1;
-  e.standard_error = dof > 0 ? std::sqrt(var / static_cast<double>(dof) /
-                                         static_cast<double>(blocks.size()))
-                             : std::numeric_limits<double>::infinity();
+  e.standard_error =
+      dof > 0 ? std::sqrt(var / static_cast<double>(dof) / static_cast<double>(blocks.size()))
+              : std::numeric_limits<double>::infinity();
   const double half_width = studentT975(dof) * e.standard_error;
   e.ci95_low = e.thrust_rating - half_width;
   e.ci95_high = e.thrust_rating + half_width;

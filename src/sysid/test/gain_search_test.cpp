@@ -31,7 +31,8 @@ TEST(GainSearch, SpecExcessIsTheSumOfRelativeExcesses) {
   // Not settled: settling counts as twice the duration (8 s against 2 s: excess 3).
   EXPECT_NEAR(specExcess(fakeResult(0.5, 0.0, NAN, 0.0), spec), 3.0, 1e-12);
   // A limit of 0 is not checked.
-  EXPECT_DOUBLE_EQ(specExcess(fakeResult(99.0, 0.0, 1.0, 0.0), StepSpec{0.0, 0.1, 2.0, 0.01, 0.0}), 0.0);
+  EXPECT_DOUBLE_EQ(specExcess(fakeResult(99.0, 0.0, 1.0, 0.0), StepSpec{0.0, 0.1, 2.0, 0.01, 0.0}),
+                   0.0);
   // The late RMS error counts when asked for.
   StepResult shaky = fakeResult(0.5, 0.0, 1.0, 0.0);
   shaky.late_rms_error = 0.03;

@@ -25,11 +25,10 @@ const StepTest& find(const std::vector<StepTest>& tests, const std::string& name
 TEST(StepTests, TheProcedureIsInTheThesissOrder) {
   const std::vector<StepTest> tests = tuningProcedure();
   ASSERT_EQ(tests.size(), 9U);
-  const StepTestKind order[] = {StepTestKind::Pitch,    StepTestKind::Pitch,
-                                StepTestKind::Velocity, StepTestKind::Heading,
-                                StepTestKind::Heading,  StepTestKind::Heading,
-                                StepTestKind::Position, StepTestKind::Position,
-                                StepTestKind::Position};
+  const StepTestKind order[] = {
+      StepTestKind::Pitch,    StepTestKind::Pitch,    StepTestKind::Velocity,
+      StepTestKind::Heading,  StepTestKind::Heading,  StepTestKind::Heading,
+      StepTestKind::Position, StepTestKind::Position, StepTestKind::Position};
   for (std::size_t i = 0; i < tests.size(); ++i) {
     EXPECT_EQ(tests[i].kind, order[i]) << tests[i].name;
   }
@@ -44,9 +43,10 @@ TEST(StepTests, TheProcedureIsInTheThesissOrder) {
 TEST(StepTests, DefaultGainsCompleteEveryTestAndApproachTheirSetpoints) {
   const control::RollingControllerParams gains;
   for (const StepResult& r : runStepTests(tuningProcedure(), gains)) {
-    std::printf("[step test] %-15s rise %.3f s overshoot %.1f %% settling %.3f s ss %.4f itae %.4f\n",
-                r.test.name.c_str(), r.metrics.rise_time_s, 100.0 * r.metrics.overshoot,
-                r.metrics.settling_time_s, r.metrics.steady_state_error, r.itae);
+    std::printf(
+        "[step test] %-15s rise %.3f s overshoot %.1f %% settling %.3f s ss %.4f itae %.4f\n",
+        r.test.name.c_str(), r.metrics.rise_time_s, 100.0 * r.metrics.overshoot,
+        r.metrics.settling_time_s, r.metrics.steady_state_error, r.itae);
     ASSERT_TRUE(r.completed) << r.test.name << ": " << r.failure;
     ASSERT_TRUE(r.metrics.valid) << r.test.name;
     if (r.test.floor.bump_height_m == 0.0) {  // the bumps of dirt and gravel shake the heading

@@ -23,14 +23,14 @@ namespace burrow::control {
 /// system-identification gain search (burrow::sysid, `burrow sysid --search`, docs/vehicle.md
 /// "System identification") from the earlier hand-tuned values (sysid::handTunedRollingGains()).
 struct RollingControllerParams {
-  double position_gain_per_s{1.964};     ///< ^pos k_p: v_x = k_p e_x [1/s], > 0
-  double yaw_p_gain_per_s2{62.206};       ///< ^psi k_p [1/s^2], > 0
-  double yaw_d_gain_per_s{15.728};        ///< ^psi k_d [1/s], > 0
-  double velocity_gain_per_s{3.4246};     ///< ^vel k_d: a_x = k e_v [1/s], > 0
-  double velocity_i_gain_per_s2{1.6724};  ///< ^vel k_I: a_x += k_I chi_1 [1/s^2], >= 0
+  double position_gain_per_s{1.964};         ///< ^pos k_p: v_x = k_p e_x [1/s], > 0
+  double yaw_p_gain_per_s2{62.206};          ///< ^psi k_p [1/s^2], > 0
+  double yaw_d_gain_per_s{15.728};           ///< ^psi k_d [1/s], > 0
+  double velocity_gain_per_s{3.4246};        ///< ^vel k_d: a_x = k e_v [1/s], > 0
+  double velocity_i_gain_per_s2{1.6724};     ///< ^vel k_I: a_x += k_I chi_1 [1/s^2], >= 0
   double velocity_integral_limit_mps2{1.5};  ///< |k_I chi_1| bound [m/s^2], >= 0
-  double pitch_p_gain_per_s2{127.77};         ///< ^theta k_p [1/s^2], > 0
-  double pitch_d_gain_per_s{15.703};           ///< ^theta k_d [1/s], > 0
+  double pitch_p_gain_per_s2{127.77};        ///< ^theta k_p [1/s^2], > 0
+  double pitch_d_gain_per_s{15.703};         ///< ^theta k_d [1/s], > 0
   double pitch_i_gain_per_s3{11.34};  ///< ^theta k_I [1/s^3], >= 0; k_I < k_p k_d (Routh-Hurwitz)
   double pitch_integral_limit_radps2{8.0};  ///< |k_I chi_2| bound [rad/s^2], >= 0
   double max_speed_mps{1.5};                ///< forward speed setpoint limit [m/s], > 0

@@ -46,7 +46,7 @@ struct Floor {
 /// Deterministic given the floor's seed (the heights do not depend on the standard library).
 /// @throws ConfigError if the floor or the rectangle is invalid.
 [[nodiscard]] std::unique_ptr<vehicle::GroundQuery> makeGround(const Floor& floor,
-                                                              const Vec2& min_xy_m,
-                                                              const Vec2& max_xy_m);
+                                                               const Vec2& min_xy_m,
+                                                               const Vec2& max_xy_m);
 
 }  // namespace burrow::sysid

@@ -23,11 +23,11 @@ namespace burrow::sysid {
 
 /// Limits a step response must meet (a limit <= 0 or infinite is not checked).
 struct StepSpec {
-  double max_rise_time_s{0.0};      ///< 10-90 % rise [s]
-  double max_overshoot{0.0};        ///< fraction of the step
-  double max_settling_time_s{0.0};  ///< 2 % band [s]
+  double max_rise_time_s{0.0};         ///< 10-90 % rise [s]
+  double max_overshoot{0.0};           ///< fraction of the step
+  double max_settling_time_s{0.0};     ///< 2 % band [s]
   double max_steady_state_error{0.0};  ///< units of the response
-  double max_late_rms_error{0.0};  ///< StepResult::late_rms_error, units of the response
+  double max_late_rms_error{0.0};      ///< StepResult::late_rms_error, units of the response
 };
 
 /// A test and the spec it must meet.
@@ -73,7 +73,7 @@ struct GainSearchOptions {
   int max_evaluations_per_stage{120};  ///< cost evaluations per stage, >= 1
   /// Each gain stays within [start / range_factor, start * range_factor], > 1.
   double range_factor{4.0};
-  double initial_log_step{0.4};  ///< Nelder-Mead's initial simplex size in log-gain, > 0
+  double initial_log_step{0.4};   ///< Nelder-Mead's initial simplex size in log-gain, > 0
   double violation_weight{10.0};  ///< >= 0
   double failure_cost{100.0};     ///< cost of a test that tips over or has no metrics, > 0
   double regularisation{0.01};    ///< weight of the squared log-gain change, >= 0
@@ -90,11 +90,11 @@ struct StageResult {
   std::vector<std::string> gain_names;
   /// Gain values at the start of the stage (the start gains of this loop; the earlier stages'
   /// found gains are in place for the inner loops).
-  std::vector<double> after;   ///< found
+  std::vector<double> after;  ///< found
   std::vector<double> before;
   double cost_before{0.0};  ///< J at the start of the stage (no regularisation)
   double cost_after{0.0};   ///< J with the found gains, regularisation included
-  bool met_before{false};  ///< every test of the stage met the spec
+  bool met_before{false};   ///< every test of the stage met the spec
   bool met_after{false};
   int evaluations{0};
   std::string optimiser_status;  ///< nlopt's return code, spelled out

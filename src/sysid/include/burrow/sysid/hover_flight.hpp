@@ -21,17 +21,17 @@ struct HoverFlightOptions {
   vehicle::MultirotorParams vehicle{};  ///< its thrust_rating is the truth
   /// Altitude setpoint (time [s], height above the floor [m]), linear in between, held after the
   /// last point. Default: on the floor 2 s, up to 1 m, hover, up to 1.5 m, hover, land.
-  std::vector<std::pair<double, double>> profile{{0.0, 0.0},   {2.0, 0.0},   {5.0, 1.0},
-                                                 {16.0, 1.0},  {18.0, 1.5},  {27.0, 1.5},
-                                                 {30.0, 0.0},  {32.0, 0.0}};
+  std::vector<std::pair<double, double>> profile{{0.0, 0.0},  {2.0, 0.0},  {5.0, 1.0},
+                                                 {16.0, 1.0}, {18.0, 1.5}, {27.0, 1.5},
+                                                 {30.0, 0.0}, {32.0, 0.0}};
   double duration_s{32.0};        ///< > 0
   double sample_rate_hz{50.0};    ///< log rate, > 0 (the physics runs at 1 kHz)
   double altitude_noise_m{0.01};  ///< white noise on the logged altitude (sd) [m], >= 0
   /// The stick wanders: an Ornstein-Uhlenbeck process added to the command (sd, [0, 1] units)
   /// with this correlation time, >= 0.
   double stick_noise{0.004};
-  double stick_correlation_s{0.3};  ///< > 0
-  bool log_vertical_velocity{false};     ///< also log v_z
+  double stick_correlation_s{0.3};           ///< > 0
+  bool log_vertical_velocity{false};         ///< also log v_z
   double vertical_velocity_noise_mps{0.01};  ///< white noise on the logged v_z (sd) [m/s], >= 0
   std::uint64_t seed{1};
 

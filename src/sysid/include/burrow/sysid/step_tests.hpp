@@ -76,8 +76,8 @@ struct StepResult {
   bool completed{false};
   std::string failure;  ///< why not, when !completed
   control::StepMetrics metrics;
-  double initial{0.0};  ///< response value at the step
-  double final{0.0};    ///< setpoint after the step
+  double initial{0.0};           ///< response value at the step
+  double final{0.0};             ///< setpoint after the step
   std::vector<double> time_s;    ///< from the step [s]
   std::vector<double> response;  ///< units as StepTestKind says
   /// Integral of t |final - y| dt over the test, normalised by |step| duration^2 / 2 (0 = an

@@ -53,9 +53,9 @@ struct HoverSegment {
 
 /// The estimate and how sure it is.
 struct ThrustRatingEstimate {
-  double thrust_rating{0.0};    ///< hover command = T_hover / T_max, in (0, 1)
-  double standard_error{0.0};   ///< of thrust_rating, from the block means
-  double ci95_low{0.0};         ///< 95 % confidence interval (Student t over the blocks)
+  double thrust_rating{0.0};   ///< hover command = T_hover / T_max, in (0, 1)
+  double standard_error{0.0};  ///< of thrust_rating, from the block means
+  double ci95_low{0.0};        ///< 95 % confidence interval (Student t over the blocks)
   double ci95_high{0.0};
   double command_std_dev{0.0};  ///< spread of the hover samples' commands (not of the estimate)
   double hover_time_s{0.0};     ///< total length of the segments [s]
