@@ -41,12 +41,7 @@ TEST(HoverLog, ParsesColumnsInAnyOrderAndIgnoresOthers) {
 }
 
 TEST(HoverLog, ReadsTheVerticalVelocityAndRenamedColumnsWithATimeScale) {
-  HoverLogColumns c;
-  c.time = "%time";
-  c.thrust = "field.thrust";
-  c.altitude = "z";
-  c.vertical_velocity = "vz";
-  c.time_scale = 1e-9;
+  const HoverLogColumns c{"%time", "field.thrust", "z", "vz", 1e-9};
   const auto log = parse("%time,field.thrust,z,vz\n1000000000,0.5,1,0.01\n1500000000,0.5,1,0\n", c);
   ASSERT_TRUE(log.has_value()) << log.error();
   EXPECT_TRUE(log->has_vertical_velocity);
