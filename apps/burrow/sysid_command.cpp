@@ -449,15 +449,21 @@ int runSysid(const SysidOptions& o) {
   const control::RollingControllerParams defaults;
   const control::RollingControllerParams hand_tuned = sysid::handTunedRollingGains();
   if (o.steps && !o.search) {
-    md +=
-        "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
-        "| steady-state error | late RMS error | ITAE | |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const sysid::StepTest& t : sysid::tuningProcedure()) {
-      const sysid::StepResult r = sysid::runStepTest(t, defaults);
-      md += metricsRow("default", r);
-      report["steps"].push_back(metricsJson(r));
-      written = written && writeStepPng(o.out + "/step_" + t.name + ".png", r, nullptr);
-      fmt::print("burrow sysid: {:<15} {}\n", t.name, metricsText(r));
+    md += "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
+          "| steady-state error | late RMS error | ITAE | spec |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
+    for (const sysid::TuningStage& stage : sysid::defaultStages()) {
+      for (const sysid::SpecifiedTest& t : stage.tests) {
+        const sysid::StepResult r = sysid::runStepTest(t.test, defaults);
+        const bool met = sysid::specExcess(r, t.spec) == 0.0;
+        md += metricsRow("default", r, met ? "met" : "not met");
+        nlohmann::json j = metricsJson(r);
+        j["spec_met"] = met;
+        report["steps"].push_back(j);
+        written = written && writeStepPng(o.out + "/step_" + t.test.name + ".png", r, nullptr);
+        fmt::print("burrow sysid: {:<15} {}{}\n", t.test.name, metricsText(r),
+                   met ? "" : " (spec not met)");
+      }
     }
     md += "\n";
   }
