@@ -449,9 +449,10 @@ int runSysid(const SysidOptions& o) {
   const control::RollingControllerParams defaults;
   const control::RollingControllerParams hand_tuned = sysid::handTunedRollingGains();
   if (o.steps && !o.search) {
-    md += "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
-          "| steady-state error | late RMS error | ITAE | spec |\n"
-          "|---|---|---|---|---|---|---|---|---|\n";
+    md +=
+        "## Step tests (the default gains)\n\n| test | gains | rise | overshoot | settling (2 %) "
+        "| steady-state error | late RMS error | ITAE | spec |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
     for (const sysid::TuningStage& stage : sysid::defaultStages()) {
       for (const sysid::SpecifiedTest& t : stage.tests) {
         const sysid::StepResult r = sysid::runStepTest(t.test, defaults);
