@@ -35,7 +35,7 @@ struct Floor {
 [[nodiscard]] Floor flatFloor();
 /// Dirt: C_rr 0.10, mu 0.5, +-5 mm bumps on a 0.2 m grid.
 [[nodiscard]] Floor dirtFloor();
-/// Gravel-like: C_rr 0.15, mu 0.45, +-12 mm bumps on a 0.06 m grid.
+/// Gravel-like: C_rr 0.15, mu 0.45, +-6 mm bumps on a 0.05 m grid.
 [[nodiscard]] Floor gravelFloor();
 
 /// The wheels on `floor`: `base` with its rolling resistance and friction replaced.
