@@ -7,9 +7,9 @@ find_package(ZLIB REQUIRED)  # the report's replay data (zlib1g-dev comes with l
 
 burrow_add_module(scenario
   SOURCES src/scenario.cpp src/runner.cpp src/report.cpp src/trace.cpp
-          src/batch.cpp src/results_merge.cpp src/explore_run.cpp
+          src/batch.cpp src/results_merge.cpp src/explore_run.cpp src/run_estimator.cpp
   PUBLIC_DEPS burrow::planning burrow::mapping burrow::mobility burrow::navigation burrow::terrain burrow::sim burrow::exploration
-              burrow::vehicle burrow::mission burrow::control
+              burrow::vehicle burrow::mission burrow::control burrow::estimation
               Threads::Threads
   PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB)
 
@@ -23,7 +23,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              assets/report.css assets/viewer.html assets/report.js)
 target_include_directories(burrow_scenario PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
-foreach(unit IN ITEMS runner runner_meshes report trace batch results_merge explore_run)
+foreach(unit IN ITEMS runner runner_meshes report trace batch results_merge explore_run run_estimator)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${unit}_test.cpp)
     burrow_add_test(scenario_${unit}_test SOURCES test/${unit}_test.cpp LIBS burrow::scenario)
     if(TARGET scenario_${unit}_test)
@@ -32,6 +32,10 @@ foreach(unit IN ITEMS runner runner_meshes report trace batch results_merge expl
     endif()
   endif()
 endforeach()
+
+if(TARGET scenario_run_estimator_test)  # tests the private run_estimator.hpp
+  target_include_directories(scenario_run_estimator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+endif()
 
 if(TARGET scenario_report_test)
   target_link_libraries(scenario_report_test PRIVATE PkgConfig::CAIRO ZLIB::ZLIB

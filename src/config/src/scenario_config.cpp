@@ -502,6 +502,67 @@ void readVehicleDynamics(const YamlNode& d, control::DynamicVehicleParams& p) {
   }
 }
 
+// estimation (issue 18): `truth | ekf`, or a mapping with `source` and the sensors and filter.
+void readEstimation(const YamlNode& parent, scenario::EstimationSetup& e) {
+  const auto parse = [](std::string_view t) -> std::optional<scenario::EstimationSource> {
+    if (t == "truth") return scenario::EstimationSource::Truth;
+    if (t == "ekf") return scenario::EstimationSource::Ekf;
+    return std::nullopt;
+  };
+  const YamlNode n = parent.child("estimation");
+  if (n.isScalar()) {
+    parent.readEnum("estimation", e.source, parse, "truth, ekf");
+    return;
+  }
+  if (!n.isMap()) {
+    parent.fail("estimation", "expected truth, ekf or a mapping (source, imu, encoders, filter)");
+  }
+  n.rejectUnknownKeys({"source", "imu", "encoders", "use_encoders", "filter"});
+  n.readEnum("source", e.source, parse, "truth, ekf");
+  n.read("use_encoders", e.use_encoders);
+  if (auto i = n.optionalChild("imu")) {
+    i->rejectUnknownKeys({"rate_hz", "gyro_noise_density_rad_s_sqrt_hz",
+                          "accel_noise_density_mps2_sqrt_hz", "gyro_bias_random_walk_rad_s2_sqrt_hz",
+                          "accel_bias_random_walk_mps3_sqrt_hz", "gyro_bias_initial_std_rad_s",
+                          "accel_bias_initial_std_mps2"});
+    i->read("rate_hz", e.imu.rate_hz);
+    i->read("gyro_noise_density_rad_s_sqrt_hz", e.imu.gyro_noise_density_rad_s_sqrt_hz);
+    i->read("accel_noise_density_mps2_sqrt_hz", e.imu.accel_noise_density_mps2_sqrt_hz);
+    i->read("gyro_bias_random_walk_rad_s2_sqrt_hz", e.imu.gyro_bias_random_walk_rad_s2_sqrt_hz);
+    i->read("accel_bias_random_walk_mps3_sqrt_hz", e.imu.accel_bias_random_walk_mps3_sqrt_hz);
+    i->read("gyro_bias_initial_std_rad_s", e.imu.gyro_bias_initial_std_rad_s);
+    i->read("accel_bias_initial_std_mps2", e.imu.accel_bias_initial_std_mps2);
+  }
+  if (auto c = n.optionalChild("encoders")) {
+    c->rejectUnknownKeys({"rate_hz", "speed_noise_std_mps", "yaw_rate_noise_std_rad_s"});
+    c->read("rate_hz", e.encoders.rate_hz);
+    c->read("speed_noise_std_mps", e.encoders.speed_noise_std_mps);
+    c->read("yaw_rate_noise_std_rad_s", e.encoders.yaw_rate_noise_std_rad_s);
+  }
+  if (auto f = n.optionalChild("filter")) {
+    auto& p = e.filter;
+    f->rejectUnknownKeys({"vio_position_std_m", "vio_roll_pitch_std_rad", "vio_yaw_std_rad",
+                          "vio_velocity_std_mps", "use_vio_velocity", "no_sideslip_std_mps",
+                          "initial_velocity_std_mps", "gate_probability", "max_vio_rejection_s",
+                          "max_position_std_m"});
+    f->read("vio_position_std_m", p.vio_position_std_m);
+    f->read("vio_roll_pitch_std_rad", p.vio_roll_pitch_std_rad);
+    f->read("vio_yaw_std_rad", p.vio_yaw_std_rad);
+    f->read("vio_velocity_std_mps", p.vio_velocity_std_mps);
+    f->read("use_vio_velocity", p.use_vio_velocity);
+    f->read("no_sideslip_std_mps", p.no_sideslip_std_mps);
+    f->read("initial_velocity_std_mps", p.initial_velocity_std_mps);
+    f->read("gate_probability", p.gate_probability);
+    f->read("max_vio_rejection_s", p.max_vio_rejection_s);
+    f->read("max_position_std_m", p.max_position_std_m);
+  }
+  try {
+    e.validate("estimation");
+  } catch (const std::exception& error) {
+    n.failValidation(error);
+  }
+}
+
 void readVehicle(const YamlNode& n, scenario::VehicleSetup& v) {
   n.rejectUnknownKeys({"body", "kinematics", "energy", "wheel_crop_margin_m", "climbable_step_m",
                        "model", "dynamics"});
@@ -561,11 +622,12 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
                          "seed",   "start",    "success",  "success_margin_m", "ceiling_height_m",
                          "modes",  "expected", "goal",     "timeout_s",        "stuck_time_s",
                          "lidar",  "dust",     "odometry", "planner",          "vehicle",
-                         "hybrid", "navigator"});
+                         "hybrid", "navigator", "estimation"});
   } else {
     n.rejectUnknownKeys({"start", "success", "success_margin_m", "ceiling_height_m", "modes",
                          "expected", "goal", "timeout_s", "stuck_time_s", "lidar", "dust",
-                         "odometry", "planner", "vehicle", "hybrid", "navigator"});
+                         "odometry", "planner", "vehicle", "hybrid", "navigator",
+                         "estimation"});
   }
   if (allow_source) {
     n.read("enabled", env.enabled);
@@ -803,6 +865,9 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
   }
   if (auto v = n.optionalChild("vehicle")) {
     readVehicle(*v, env.vehicle);
+  }
+  if (n.has("estimation")) {
+    readEstimation(n, env.estimation);
   }
   if (auto h = n.optionalChild("hybrid")) {
     readHybridSetup(*h, env.hybrid);

@@ -530,5 +530,77 @@ TEST(SuiteOverride, SetsTheVehicleModel) {
   EXPECT_NE(overrideError(s, "vehicle.model=rigid").find("kinematic, dynamic"), std::string::npos);
 }
 
+// estimation: truth | ekf, or the mapping with the sensors and the filter (issue 18).
+TEST(ScenarioConfig, EstimationScalarMappingAndDefaults) {
+  const auto p = writeTemp("estimation.yaml", R"(
+defaults:
+  estimation: ekf
+environments:
+  - {name: a, builtin: corridor_4}
+  - name: b
+    builtin: corridor_4
+    estimation:
+      source: ekf
+      use_encoders: false
+      imu: {rate_hz: 400, accel_noise_density_mps2_sqrt_hz: 0.03}
+      encoders: {rate_hz: 25, speed_noise_std_mps: 0.05}
+      filter: {vio_position_std_m: 0.05, gate_probability: 0.99, max_vio_rejection_s: 3}
+  - {name: c, builtin: corridor_4, estimation: truth}
+)");
+  const auto s = loadSuiteFile(p);
+  const auto& a = s.environments.at(0).estimation;
+  EXPECT_EQ(a.source, scenario::EstimationSource::Ekf);
+  EXPECT_DOUBLE_EQ(a.imu.rate_hz, 200.0);
+  EXPECT_TRUE(a.use_encoders);
+  const auto& b = s.environments.at(1).estimation;
+  EXPECT_EQ(b.source, scenario::EstimationSource::Ekf);
+  EXPECT_FALSE(b.use_encoders);
+  EXPECT_DOUBLE_EQ(b.imu.rate_hz, 400.0);
+  EXPECT_DOUBLE_EQ(b.imu.accel_noise_density_mps2_sqrt_hz, 0.03);
+  EXPECT_DOUBLE_EQ(b.encoders.rate_hz, 25.0);
+  EXPECT_DOUBLE_EQ(b.encoders.speed_noise_std_mps, 0.05);
+  EXPECT_DOUBLE_EQ(b.filter.vio_position_std_m, 0.05);
+  EXPECT_DOUBLE_EQ(b.filter.gate_probability, 0.99);
+  EXPECT_DOUBLE_EQ(b.filter.max_vio_rejection_s, 3.0);
+  EXPECT_EQ(s.environments.at(2).estimation.source, scenario::EstimationSource::Truth);
+  const auto k = writeTemp("default.yaml", "environments:\n  - {name: k, builtin: corridor_4}\n");
+  EXPECT_EQ(loadSuiteFile(k).environments.at(0).estimation.source,
+            scenario::EstimationSource::Truth);
+}
+
+TEST(ScenarioConfig, EstimationBadKeysAndValuesNameFileKeyAndValue) {
+  const auto check = [](const std::string& name, const std::string& estimation,
+                        const std::string& needle) {
+    const auto p = writeTemp(name, "environments:\n  - {name: a, builtin: corridor_4, estimation: " +
+                                       estimation + "}\n");
+    const std::string e = errorOf(p);
+    EXPECT_NE(e.find(needle), std::string::npos) << name << ": " << e;
+    EXPECT_NE(e.find(name), std::string::npos) << name << ": " << e;
+  };
+  check("word.yaml", "kalman", "expected one of truth, ekf (got 'kalman')");
+  check("source.yaml", "{source: ukf}", "estimation.source: expected one of truth, ekf");
+  check("list.yaml", "[ekf]", "estimation: expected truth, ekf or a mapping");
+  check("key.yaml", "{source: ekf, gps: {}}", "gps");
+  check("imu_key.yaml", "{imu: {rate: 100}}", "rate");
+  check("rate.yaml", "{imu: {rate_hz: 0}}", "estimation.imu.rate_hz must be > 0");
+  check("noise.yaml", "{encoders: {speed_noise_std_mps: -1}}",
+        "estimation.encoders.speed_noise_std_mps");
+  check("gate.yaml", "{filter: {gate_probability: 1.5}}", "estimation.filter.gate_probability");
+  check("number.yaml", "{filter: {vio_position_std_m: abc}}", "expected a number (got 'abc')");
+}
+
+TEST(SuiteOverride, SetsTheEstimationSource) {
+  scenario::Suite s = loadSuiteFile(kData / "ok.yaml");
+  ASSERT_FALSE(s.environments.empty());
+  applySuiteOverride(s, parseSuiteOverride("estimation=ekf"));
+  EXPECT_EQ(s.environments.front().estimation.source, scenario::EstimationSource::Ekf);
+  applySuiteOverride(s, parseSuiteOverride("estimation.filter.max_position_std_m=2"));
+  EXPECT_DOUBLE_EQ(s.environments.front().estimation.filter.max_position_std_m, 2.0);
+  EXPECT_NE(overrideError(s, "estimation=perfect").find("--set estimation=perfect: estimation: "
+                                                        "expected one of truth, ekf"),
+            std::string::npos)
+      << overrideError(s, "estimation=perfect");
+}
+
 }  // namespace
 }  // namespace burrow::config

@@ -653,6 +653,21 @@ std::string resultsJson(const SuiteResult& result, const Suite& suite) {
                           {"transition_log", x.transition_log},
                           {"volume_over_time", std::move(v)}};
     }
+    if (r.estimation) {  // `estimation: ekf` runs (issue 18)
+      const EstimationResult& e = *r.estimation;
+      j["estimation"] = {{"position_error_rms_m", number(e.position_error_rms_m)},
+                         {"position_error_max_m", number(e.position_error_max_m)},
+                         {"velocity_error_rms_mps", number(e.velocity_error_rms_mps)},
+                         {"velocity_error_max_mps", number(e.velocity_error_max_mps)},
+                         {"yaw_error_rms_rad", number(e.yaw_error_rms_rad)},
+                         {"samples", e.samples},
+                         {"vio_accepted", e.vio_accepted},
+                         {"vio_gated", e.vio_gated},
+                         {"encoder_accepted", e.encoder_accepted},
+                         {"encoder_gated", e.encoder_gated},
+                         {"resets", e.resets},
+                         {"localisation_lost_s", number(e.localisation_lost_s)}};
+    }
     if (r.environment) {
       j["min_width_m"] = number(r.environment->min_width_m);
       if (r.environment->obstacle_count > 0) {

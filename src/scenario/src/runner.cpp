@@ -20,6 +20,7 @@
 #include "explore_run.hpp"
 #include "burrow/sim/free_space.hpp"
 #include "burrow/sim/world.hpp"
+#include "run_estimator.hpp"
 #include "run_vehicle.hpp"
 
 namespace burrow::scenario {
@@ -141,6 +142,10 @@ struct EnvironmentRun::Impl {
       start.position.z() = ground_z + 0.5 * (ceiling - ground_z);
     }
     vehicle.reset(start, initial);
+    if (spec.estimation.source == EstimationSource::Ekf) {
+      estimator = std::make_unique<detail::RunEstimator>(spec.estimation, spec.odometry, r.seed,
+                                                         spec.vehicle.model);
+    }
     updateColumn();
     target = holdTarget(initial);
     if (spec.navigator.enabled && r.mode == RunMode::Ground && point_goal && !spec.explore) {
@@ -215,7 +220,75 @@ struct EnvironmentRun::Impl {
                                  planner->result().status});
   }
 
+  /// `estimation: ekf`: the IMU and encoders since the last step and the VIO into the filter;
+  /// the planner, the navigator and the mission get only its estimate, at the odometry rate.
+  void feedEstimate() {
+    const State& truth = vehicle.state();
+    estimator->advance(truth, vehicle.mode() == MobilityMode::Ground);
+    if (auto m = odometry.measure(truth)) {
+      const estimation::UpdateResult u = estimator->onVio(*m);
+      if (u == estimation::UpdateResult::Accepted || u == estimation::UpdateResult::Initialised) {
+        // The filter follows the VIO's frame while it accepts its poses; a gated jump leaves it
+        // in the frame before the jump, a reset takes it into the new one.
+        T_world_estimate = odometry.odomFromWorld().inverse();
+        estimate_yaw_offset = odometry.yawOffset();
+      }
+    }
+    if (!estimator->initialised() || truth.stamp - last_fed < odometry_period - 1e-9) {
+      return;
+    }
+    const bool body_frame = spec.planner.local_planner.planning_frame == Frame::GravityAlignedBody;
+    const bool lost = estimator->localisationLost();
+    if (lost && !body_frame) {
+      return;  // no pose to plan with in the odometry frame, as without the filter
+    }
+    State s = estimator->state();
+    s.stamp = truth.stamp;
+    estimator->recordError(truth, T_world_estimate);
+    planner->onState(s);
+    if (observer != nullptr) {
+      observer->onOdometry(s.stamp, s);
+    }
+    last_fed = truth.stamp;
+    if (lost) {
+      return;  // body frame: attitude and velocity serve; the position is not trusted
+    }
+    if (navigator) {
+      navigator->onState(s);
+    }
+    last_odom = s;
+    if (mission) {
+      mission->onOdometry(s);
+    }
+  }
+
+  [[nodiscard]] bool localisationLost(double t) const {
+    return estimator ? estimator->localisationLost() : odometry.localisationLost(t);
+  }
+
+  /// The frame of the planner's targets as (T_world_frame, its yaw offset): the VIO's odometry
+  /// frame; with the estimator the frame the filter is in (the VIO's at its last accepted pose),
+  /// and with the dynamic model the frame in which the estimate is the truth, so that the
+  /// controllers' position and yaw loops act on the command's difference to the estimate.
+  [[nodiscard]] std::pair<Transform3, double> commandFrame() const {
+    if (estimator && spec.vehicle.model != VehicleModelKind::Dynamic) {
+      return {T_world_estimate, estimate_yaw_offset};
+    }
+    if (estimator && estimator->initialised()) {
+      const State e = estimator->state();
+      const State& t = vehicle.state();
+      const Transform3 T = makeYawTransform(t.yaw, t.position) *
+                           makeYawTransform(e.yaw, e.position).inverse();
+      return {T, angleDifference(e.yaw, t.yaw)};
+    }
+    return {odometry.odomFromWorld().inverse(), odometry.yawOffset()};
+  }
+
   void feedOdometry() {
+    if (estimator) {
+      feedEstimate();
+      return;
+    }
     const State& truth = vehicle.state();
     if (auto m = odometry.measure(truth)) {
       planner->onState(*m);
@@ -290,7 +363,7 @@ struct EnvironmentRun::Impl {
         return since && truth.stamp - *since >= spec.explore->stuck_s;
       };
       xc = explore->cycle({truth.stamp, last_odom, cloud, T_body_sensor, vehicle.mode(),
-                           odometry.localisationLost(truth.stamp),
+                           localisationLost(truth.stamp),
                            late(stuck_since) || late(mission_stuck_since), result.energy_j,
                            truth.velocity.norm()});
       if (mission && xc->mission_goal_odom) {
@@ -346,12 +419,12 @@ struct EnvironmentRun::Impl {
         ++result.waiting_cycles;
         break;
     }
-    const Transform3 T_world_odom = odometry.odomFromWorld().inverse();
+    const auto [T_world_odom, yaw_offset] = commandFrame();
     planner_drives = !cmd || cmd->use_planner;
     if (cmd && !cmd->use_planner) {
-      target = toWorld(cmd->direct, T_world_odom, odometry.yawOffset());
+      target = toWorld(cmd->direct, T_world_odom, yaw_offset);
     } else {
-      target = toWorld(planner->command(truth.stamp), T_world_odom, odometry.yawOffset());
+      target = toWorld(planner->command(truth.stamp), T_world_odom, yaw_offset);
     }
     target.mobility_mode = cmd ? cmd->mode : vehicle.mode();
     if (xc && xc->hold) {  // explore: Start, Land, Finished hold the vehicle
@@ -379,7 +452,7 @@ struct EnvironmentRun::Impl {
           .t = truth.stamp,
           .truth = truth,
           .odometry = last_odom,
-          .localisation_lost = odometry.localisationLost(truth.stamp),
+          .localisation_lost = localisationLost(truth.stamp),
           .cloud = cloud,
           .T_body_sensor = T_body_sensor,
           .clearance = c,
@@ -589,6 +662,9 @@ struct EnvironmentRun::Impl {
     if (explore) {
       result.exploration = explore->summary(status, result.energy_j, vehicle.state().stamp);
     }
+    if (estimator) {
+      result.estimation = estimator->summary();
+    }
     sample(true);
     if (replay) {
       result.replay = replay->take();
@@ -608,8 +684,8 @@ struct EnvironmentRun::Impl {
     } else if (planner_drives && planner->tracking()) {
       // Between cycles the planner follows its primitive at the simulator's rate.
       const MobilityMode mode = target.mobility_mode;
-      target = toWorld(planner->command(vehicle.state().stamp), odometry.odomFromWorld().inverse(),
-                       odometry.yawOffset());
+      const auto [T_world_odom, yaw_offset] = commandFrame();
+      target = toWorld(planner->command(vehicle.state().stamp), T_world_odom, yaw_offset);
       target.mobility_mode = mode;
     }
     const Vec3 p_before = vehicle.state().position;
@@ -628,6 +704,9 @@ struct EnvironmentRun::Impl {
     result.energy_j = energy.joules();
     result.aerial_time_s = energy.secondsIn(MobilityMode::Aerial);
     result.sim_time_s = s.stamp;
+    if (estimator) {
+      estimator->countLost(dt);
+    }
 
     if (observer != nullptr) {
       observer->onStep(s.stamp, s, vehicle.mode());
@@ -669,6 +748,9 @@ struct EnvironmentRun::Impl {
   sim::Lidar lidar;
   RunVehicle vehicle;  // kinematic or dynamic (vehicle.model)
   sim::OdometrySimulator odometry;
+  std::unique_ptr<detail::RunEstimator> estimator;  // `estimation: ekf`
+  Transform3 T_world_estimate{Transform3::Identity()};  // the filter's frame (feedEstimate)
+  double estimate_yaw_offset{0.0};
   sim::EnergyMeter energy;
   std::unique_ptr<LocalPlanner> planner;
   std::unique_ptr<mission::HybridMission> mission;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "burrow/core/error.hpp"
+#include "burrow/core/validation.hpp"
 #include "burrow/sim/mesh.hpp"
 
 namespace burrow::scenario {
@@ -140,6 +141,18 @@ std::optional<sim::TunnelNetworkParams> tunnelNetworkParamsOf(const GeneratorPar
     return sim::tunnelNetworkFamilyParams(p->seed);
   }
   return std::nullopt;
+}
+
+std::string_view toString(EstimationSource source) {
+  return source == EstimationSource::Ekf ? "ekf" : "truth";
+}
+
+void EstimationSetup::validate(std::string_view prefix) const {
+  const std::string base(prefix);
+  imu.validate(base + ".imu");
+  encoders.validate(base + ".encoders");
+  filter.validate(base + ".filter");
+  validation::requireNonNegative(prefix, "output_time_constant_s", output_time_constant_s);
 }
 
 std::string_view toString(ExploreStrategy strategy) {

@@ -74,6 +74,24 @@ struct ExplorationResult {
   std::vector<std::pair<double, double>> volume_over_time;
 };
 
+/// How the estimator in the loop did over a run (`estimation: ekf`, issue 18). Errors are the
+/// estimate, mapped into the world by the VIO's current frame, against the truth, sampled each
+/// time the planner is given a state (the odometry rate) once the filter has a pose.
+struct EstimationResult {
+  double position_error_rms_m{0.0};
+  double position_error_max_m{0.0};
+  double velocity_error_rms_mps{0.0};
+  double velocity_error_max_mps{0.0};
+  double yaw_error_rms_rad{0.0};
+  std::uint64_t samples{0};  ///< error samples
+  std::uint64_t vio_accepted{0};
+  std::uint64_t vio_gated{0};  ///< VIO poses rejected by the chi-square gate
+  std::uint64_t encoder_accepted{0};
+  std::uint64_t encoder_gated{0};
+  std::uint64_t resets{0};            ///< re-initialisations after a localisation loss
+  double localisation_lost_s{0.0};    ///< simulated time the filter reported lost [s]
+};
+
 /// Outcome of one run. Times are simulated except wall_time_s and real_time_factor.
 struct RunResult {
   std::string id;  ///< "<name>/<mode>"
@@ -132,6 +150,8 @@ struct RunResult {
   ///@}
   /// Exploration runs only.
   std::optional<ExplorationResult> exploration;
+  /// `estimation: ekf` runs only.
+  std::optional<EstimationResult> estimation;
   /// The planning cycles for the report's replay (SimOptions::record_replay; empty otherwise).
   std::shared_ptr<const RunReplay> replay;
 

@@ -26,9 +26,12 @@
 #include "burrow/sim/environments.hpp"
 #include "burrow/sim/sensors.hpp"
 #include "burrow/control/dynamic_vehicle.hpp"
+#include "burrow/estimation/ekf.hpp"
 #include "burrow/sim/tunnel_network.hpp"
 #include "burrow/vehicle/body.hpp"
+#include "burrow/vehicle/encoder_simulator.hpp"
 #include "burrow/vehicle/energy.hpp"
+#include "burrow/vehicle/imu_simulator.hpp"
 #include "burrow/vehicle/kinematic_vehicle.hpp"
 #include "burrow/vehicle/odometry.hpp"
 
@@ -152,6 +155,35 @@ struct VehicleSetup {
   double climbable_step_m{0.08};
 };
 
+/// What the planner and the controllers are given as the vehicle's state (issue 18).
+enum class EstimationSource {
+  Truth,  ///< the true state through the odometry simulator (noise, drift, dropouts, jumps)
+  Ekf,    ///< only the error-state EKF's output, fed by simulated IMU, encoders and that VIO
+};
+/// "truth", "ekf".
+std::string_view toString(EstimationSource source);
+
+/// `estimation` (docs/scenarios.md "State estimation in the loop"): the sensors the runner
+/// simulates from the vehicle's true motion and the filter that fuses them. With `Ekf` the VIO is
+/// the odometry simulator (`odometry`); the filter's IMU and encoder noise are those of `imu` and
+/// `encoders` (a filter tuned to its sensors), its VIO noise the larger of `filter`'s and the
+/// odometry simulator's. The seeds of `imu` and `encoders` are derived from the run's seed.
+struct EstimationSetup {
+  EstimationSource source{EstimationSource::Truth};
+  sim::ImuNoiseParams imu{};            ///< 200 Hz by default (the thesis's Pixhawk)
+  sim::EncoderNoiseParams encoders{};   ///< 50 Hz, while rolling
+  bool use_encoders{true};              ///< fuse the encoders while rolling
+  /// The acceleration and yaw rate handed on are low-passed with this time constant [s], >= 0
+  /// (0: the last IMU sample's).
+  double output_time_constant_s{0.1};
+  /// Gating, localisation loss, the VIO noise floor. No history for late measurements: the
+  /// simulated VIO arrives at its stamp.
+  estimation::EkfParams filter{.max_measurement_delay_s = 0.0};
+
+  /// @throws ConfigError naming the field ("estimation.imu.rate_hz must be > 0 ...").
+  void validate(std::string_view prefix = "estimation") const;
+};
+
 /// Point-goal navigation of ground runs (issue 15, burrow::navigation): the local map and the
 /// mid-level A* hand the local planner waypoints towards the point goal instead of the goal
 /// itself. Ground runs with a point goal only (the scenario's or the environment's).
@@ -240,6 +272,7 @@ struct ScenarioEnvironment {
   sim::OdometryNoiseParams odometry{};  ///< noise, drift, dropouts, jumps (its seed is derived)
   PlannerSetup planner{};
   VehicleSetup vehicle{};
+  EstimationSetup estimation{};  ///< truth (default) or the EKF in the loop (issue 18)
   mission::HybridSetup hybrid{};  ///< hybrid runs only
 
   /// Expected status in `mode`.
