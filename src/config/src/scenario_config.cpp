@@ -517,9 +517,11 @@ void readEstimation(const YamlNode& parent, scenario::EstimationSetup& e) {
   if (!n.isMap()) {
     parent.fail("estimation", "expected truth, ekf or a mapping (source, imu, encoders, filter)");
   }
-  n.rejectUnknownKeys({"source", "imu", "encoders", "use_encoders", "filter"});
+  n.rejectUnknownKeys(
+      {"source", "imu", "encoders", "use_encoders", "output_time_constant_s", "filter"});
   n.readEnum("source", e.source, parse, "truth, ekf");
   n.read("use_encoders", e.use_encoders);
+  n.read("output_time_constant_s", e.output_time_constant_s);
   if (auto i = n.optionalChild("imu")) {
     i->rejectUnknownKeys({"rate_hz", "gyro_noise_density_rad_s_sqrt_hz",
                           "accel_noise_density_mps2_sqrt_hz", "gyro_bias_random_walk_rad_s2_sqrt_hz",

@@ -174,8 +174,10 @@ struct EstimationSetup {
   sim::EncoderNoiseParams encoders{};   ///< 50 Hz, while rolling
   bool use_encoders{true};              ///< fuse the encoders while rolling
   /// The acceleration and yaw rate handed on are low-passed with this time constant [s], >= 0
-  /// (0: the last IMU sample's).
-  double output_time_constant_s{0.1};
+  /// (0: the last IMU sample's). 0.02 s: one IMU sample's noise (0.28 m/s^2) is cut to 0.1 m/s^2
+  /// with a lag of two simulator steps; 0.1 s lags the primitives' start acceleration enough to
+  /// cost the default suite 8 runs (docs/evaluation.md "Estimator in the loop").
+  double output_time_constant_s{0.02};
   /// Gating, localisation loss, the VIO noise floor. No history for late measurements: the
   /// simulated VIO arrives at its stamp.
   estimation::EkfParams filter{.max_measurement_delay_s = 0.0};
