@@ -523,10 +523,10 @@ void readEstimation(const YamlNode& parent, scenario::EstimationSetup& e) {
   n.read("use_encoders", e.use_encoders);
   n.read("output_time_constant_s", e.output_time_constant_s);
   if (auto i = n.optionalChild("imu")) {
-    i->rejectUnknownKeys({"rate_hz", "gyro_noise_density_rad_s_sqrt_hz",
-                          "accel_noise_density_mps2_sqrt_hz", "gyro_bias_random_walk_rad_s2_sqrt_hz",
-                          "accel_bias_random_walk_mps3_sqrt_hz", "gyro_bias_initial_std_rad_s",
-                          "accel_bias_initial_std_mps2"});
+    i->rejectUnknownKeys(
+        {"rate_hz", "gyro_noise_density_rad_s_sqrt_hz", "accel_noise_density_mps2_sqrt_hz",
+         "gyro_bias_random_walk_rad_s2_sqrt_hz", "accel_bias_random_walk_mps3_sqrt_hz",
+         "gyro_bias_initial_std_rad_s", "accel_bias_initial_std_mps2"});
     i->read("rate_hz", e.imu.rate_hz);
     i->read("gyro_noise_density_rad_s_sqrt_hz", e.imu.gyro_noise_density_rad_s_sqrt_hz);
     i->read("accel_noise_density_mps2_sqrt_hz", e.imu.accel_noise_density_mps2_sqrt_hz);
@@ -628,8 +628,7 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
   } else {
     n.rejectUnknownKeys({"start", "success", "success_margin_m", "ceiling_height_m", "modes",
                          "expected", "goal", "timeout_s", "stuck_time_s", "lidar", "dust",
-                         "odometry", "planner", "vehicle", "hybrid", "navigator",
-                         "estimation"});
+                         "odometry", "planner", "vehicle", "hybrid", "navigator", "estimation"});
   }
   if (allow_source) {
     n.read("enabled", env.enabled);

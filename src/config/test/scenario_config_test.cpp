@@ -571,8 +571,9 @@ environments:
 TEST(ScenarioConfig, EstimationBadKeysAndValuesNameFileKeyAndValue) {
   const auto check = [](const std::string& name, const std::string& estimation,
                         const std::string& needle) {
-    const auto p = writeTemp(name, "environments:\n  - {name: a, builtin: corridor_4, estimation: " +
-                                       estimation + "}\n");
+    const auto p = writeTemp(
+        name,
+        "environments:\n  - {name: a, builtin: corridor_4, estimation: " + estimation + "}\n");
     const std::string e = errorOf(p);
     EXPECT_NE(e.find(needle), std::string::npos) << name << ": " << e;
     EXPECT_NE(e.find(name), std::string::npos) << name << ": " << e;
@@ -596,8 +597,9 @@ TEST(SuiteOverride, SetsTheEstimationSource) {
   EXPECT_EQ(s.environments.front().estimation.source, scenario::EstimationSource::Ekf);
   applySuiteOverride(s, parseSuiteOverride("estimation.filter.max_position_std_m=2"));
   EXPECT_DOUBLE_EQ(s.environments.front().estimation.filter.max_position_std_m, 2.0);
-  EXPECT_NE(overrideError(s, "estimation=perfect").find("--set estimation=perfect: estimation: "
-                                                        "expected one of truth, ekf"),
+  EXPECT_NE(overrideError(s, "estimation=perfect")
+                .find("--set estimation=perfect: estimation: "
+                      "expected one of truth, ekf"),
             std::string::npos)
       << overrideError(s, "estimation=perfect");
 }

@@ -113,7 +113,8 @@ void RunEstimator::advance(const State& truth, bool rolling) {
           ekf_.initialised()) {
         const State e = ekf_.state();
         const double h = ekf_.stamp() - before;
-        const double alpha = output_time_constant_s_ > 0.0 ? h / (output_time_constant_s_ + h) : 1.0;
+        const double alpha =
+            output_time_constant_s_ > 0.0 ? h / (output_time_constant_s_ + h) : 1.0;
         const Vec3 a0 = acceleration_.value_or(Vec3::Zero());  // every run starts at rest
         acceleration_ = Vec3(a0 + alpha * (e.acceleration - a0));
         yaw_rate_ += alpha * (e.yaw_rate - yaw_rate_);

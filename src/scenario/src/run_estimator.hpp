@@ -57,8 +57,8 @@ class TrajectoryDifferencer {
 
   double period_s_;
   bool hermite_;
-  std::optional<Pose> step_;        // the state at the previous step
-  std::optional<Pose> sample_;      // the pose at the previous sampling instant
+  std::optional<Pose> step_;            // the state at the previous step
+  std::optional<Pose> sample_;          // the pose at the previous sampling instant
   Vec3 sample_velocity_{Vec3::Zero()};  // velocity over the previous sampling interval
   std::optional<sim::BodyMotion> last_;
 };

@@ -17,9 +17,9 @@
 #include "burrow/core/error.hpp"
 #include "burrow/mission/hybrid_mission.hpp"
 #include "burrow/scenario/trace.hpp"
-#include "explore_run.hpp"
 #include "burrow/sim/free_space.hpp"
 #include "burrow/sim/world.hpp"
+#include "explore_run.hpp"
 #include "run_estimator.hpp"
 #include "run_vehicle.hpp"
 
@@ -277,8 +277,8 @@ struct EnvironmentRun::Impl {
     if (estimator && estimator->initialised()) {
       const State e = estimator->state();
       const State& t = vehicle.state();
-      const Transform3 T = makeYawTransform(t.yaw, t.position) *
-                           makeYawTransform(e.yaw, e.position).inverse();
+      const Transform3 T =
+          makeYawTransform(t.yaw, t.position) * makeYawTransform(e.yaw, e.position).inverse();
       return {T, angleDifference(e.yaw, t.yaw)};
     }
     return {odometry.odomFromWorld().inverse(), odometry.yawOffset()};
@@ -748,7 +748,7 @@ struct EnvironmentRun::Impl {
   sim::Lidar lidar;
   RunVehicle vehicle;  // kinematic or dynamic (vehicle.model)
   sim::OdometrySimulator odometry;
-  std::unique_ptr<detail::RunEstimator> estimator;  // `estimation: ekf`
+  std::unique_ptr<detail::RunEstimator> estimator;      // `estimation: ekf`
   Transform3 T_world_estimate{Transform3::Identity()};  // the filter's frame (feedEstimate)
   double estimate_yaw_offset{0.0};
   sim::EnergyMeter energy;

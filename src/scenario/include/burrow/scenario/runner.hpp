@@ -88,8 +88,8 @@ struct EstimationResult {
   std::uint64_t vio_gated{0};  ///< VIO poses rejected by the chi-square gate
   std::uint64_t encoder_accepted{0};
   std::uint64_t encoder_gated{0};
-  std::uint64_t resets{0};            ///< re-initialisations after a localisation loss
-  double localisation_lost_s{0.0};    ///< simulated time the filter reported lost [s]
+  std::uint64_t resets{0};          ///< re-initialisations after a localisation loss
+  double localisation_lost_s{0.0};  ///< simulated time the filter reported lost [s]
 };
 
 /// Outcome of one run. Times are simulated except wall_time_s and real_time_factor.

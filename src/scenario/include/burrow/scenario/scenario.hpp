@@ -170,9 +170,9 @@ std::string_view toString(EstimationSource source);
 /// odometry simulator's. The seeds of `imu` and `encoders` are derived from the run's seed.
 struct EstimationSetup {
   EstimationSource source{EstimationSource::Truth};
-  sim::ImuNoiseParams imu{};            ///< 200 Hz by default (the thesis's Pixhawk)
-  sim::EncoderNoiseParams encoders{};   ///< 50 Hz, while rolling
-  bool use_encoders{true};              ///< fuse the encoders while rolling
+  sim::ImuNoiseParams imu{};           ///< 200 Hz by default (the thesis's Pixhawk)
+  sim::EncoderNoiseParams encoders{};  ///< 50 Hz, while rolling
+  bool use_encoders{true};             ///< fuse the encoders while rolling
   /// The acceleration and yaw rate handed on are low-passed with this time constant [s], >= 0
   /// (0: the last IMU sample's). 0.02 s: one IMU sample's noise (0.28 m/s^2) is cut to 0.1 m/s^2
   /// with a lag of two simulator steps; 0.1 s lags the primitives' start acceleration enough to
@@ -274,7 +274,7 @@ struct ScenarioEnvironment {
   sim::OdometryNoiseParams odometry{};  ///< noise, drift, dropouts, jumps (its seed is derived)
   PlannerSetup planner{};
   VehicleSetup vehicle{};
-  EstimationSetup estimation{};  ///< truth (default) or the EKF in the loop (issue 18)
+  EstimationSetup estimation{};   ///< truth (default) or the EKF in the loop (issue 18)
   mission::HybridSetup hybrid{};  ///< hybrid runs only
 
   /// Expected status in `mode`.
