@@ -88,7 +88,7 @@ class RunEstimator {
   [[nodiscard]] const estimation::ErrorStateEkf& filter() const { return ekf_; }
 
   /// Records the error of the estimate against `truth` (world frame), the estimate mapped into
-  /// the world by T_world_odom (the VIO frame now), and the time spent lost over `dt_s`.
+  /// the world by T_world_odom (the filter's frame: the VIO's at its last accepted pose).
   void recordError(const State& truth, const Transform3& T_world_odom);
   /// Adds `dt_s` of localisation lost to the summary when lost.
   void countLost(double dt_s);

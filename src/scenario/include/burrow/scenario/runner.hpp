@@ -75,8 +75,8 @@ struct ExplorationResult {
 };
 
 /// How the estimator in the loop did over a run (`estimation: ekf`, issue 18). Errors are the
-/// estimate, mapped into the world by the VIO's current frame, against the truth, sampled each
-/// time the planner is given a state (the odometry rate) once the filter has a pose.
+/// estimate, mapped into the world through the filter's frame (the VIO's at its last accepted
+/// pose), against the truth, sampled each time the planner is given a state (the odometry rate).
 struct EstimationResult {
   double position_error_rms_m{0.0};
   double position_error_max_m{0.0};
@@ -165,7 +165,7 @@ struct CycleView {
   double t{0.0};                      ///< simulated time [s]
   const State& truth;                 ///< true vehicle state, world frame
   const std::optional<State>& odometry;  ///< last odometry measurement, odometry frame (empty: none yet)
-  bool localisation_lost{false};      ///< odometry in a dropout at t
+  bool localisation_lost{false};      ///< odometry in a dropout at t (`ekf`: the filter's flag)
   const PointCloud& cloud;            ///< the LIDAR scan, sensor frame, stamped t
   const Transform3& T_body_sensor;    ///< sensor extrinsics
   const Clearance& clearance;         ///< bottom / top clearance handed to the planner [m]
