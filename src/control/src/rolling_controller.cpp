@@ -25,6 +25,25 @@ const RollingControllerParams& validated(const RollingControllerParams& p) {
   return p;
 }
 
+bool finiteState(const vehicle::RigidBodyState& state) {
+  return state.position_m.allFinite() && state.velocity_mps.allFinite() &&
+         state.attitude.coeffs().allFinite() && state.attitude.norm() > 1e-9 &&
+         state.angular_velocity_radps.allFinite();
+}
+
+struct HeadingAndPitch {
+  double yaw;    // [rad]
+  Vec3 heading;  // horizontal unit vector along the yaw
+  double pitch;  // of the thrust axis towards the heading [rad]
+};
+
+HeadingAndPitch headingAndPitch(const Mat3& r) {
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const Vec3 heading(std::cos(yaw), std::sin(yaw), 0.0);
+  const Vec3 b3 = r.col(2);
+  return {yaw, heading, std::atan2(b3.dot(heading), b3.z())};
+}
+
 }  // namespace
 
 void RollingControllerParams::validate(std::string_view prefix) const {
@@ -94,18 +113,12 @@ RollingCommand RollingController::idle(RollingStatus status) const {
 RollingCommand RollingController::update(const PositionTarget& target,
                                          const vehicle::RigidBodyState& state, double dt_s,
                                          double feed_forward_speed_mps) {
-  const bool state_ok = state.position_m.allFinite() && state.velocity_mps.allFinite() &&
-                        state.attitude.coeffs().allFinite() && state.attitude.norm() > 1e-9 &&
-                        state.angular_velocity_radps.allFinite();
-  if (!state_ok) {
+  if (!finiteState(state)) {
     reset();
     return idle(RollingStatus::NonFiniteState);
   }
   const Mat3 r = state.attitude.normalized().toRotationMatrix();
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
-  const Vec3 heading(std::cos(yaw), std::sin(yaw), 0.0);
-  const Vec3 b3 = r.col(2);
-  const double pitch = std::atan2(b3.dot(heading), b3.z());
+  const auto [yaw, heading, pitch] = headingAndPitch(r);
   const double pitch_rate = state.angular_velocity_radps.y();
   const double yaw_rate = (r * state.angular_velocity_radps).z();
   const double forward_speed = state.velocity_mps.dot(heading);
@@ -231,18 +244,12 @@ RollingCommand RollingController::pitchAndMix(const Mat3& r, double pitch, doubl
 
 RollingCommand RollingController::updatePitch(double pitch_setpoint_rad,
                                               const vehicle::RigidBodyState& state, double dt_s) {
-  const bool state_ok = state.position_m.allFinite() && state.velocity_mps.allFinite() &&
-                        state.attitude.coeffs().allFinite() && state.attitude.norm() > 1e-9 &&
-                        state.angular_velocity_radps.allFinite();
-  if (!state_ok) {
+  if (!finiteState(state)) {
     reset();
     return idle(RollingStatus::NonFiniteState);
   }
   const Mat3 r = state.attitude.normalized().toRotationMatrix();
-  const double yaw = std::atan2(r(1, 0), r(0, 0));
-  const Vec3 heading(std::cos(yaw), std::sin(yaw), 0.0);
-  const Vec3 b3 = r.col(2);
-  const double pitch = std::atan2(b3.dot(heading), b3.z());
+  const auto [yaw, heading, pitch] = headingAndPitch(r);
   const double yaw_rate = (r * state.angular_velocity_radps).z();
   RollingStatus status = RollingStatus::Ok;
   double pitch_sp = pitch_setpoint_rad;
