@@ -2,7 +2,7 @@ find_package(octomap REQUIRED)
 
 burrow_add_module(exploration
   SOURCES src/frontiers.cpp src/frontier_planner.cpp src/exploration_map.cpp src/battery.cpp
-          src/mission_state_machine.cpp src/explorer.cpp
+          src/mission_state_machine.cpp src/explorer.cpp src/frontier_views.cpp
   PUBLIC_DEPS burrow::core burrow::mapping burrow::vehicle
   PRIVATE_DEPS octomap octomath)
 # OctoMap's inline iterators trip -Wnull-dereference at -O2.
@@ -10,6 +10,7 @@ set_source_files_properties(src/exploration_map.cpp PROPERTIES COMPILE_OPTIONS -
 
 burrow_add_test(frontiers_test SOURCES test/frontiers_test.cpp LIBS burrow::exploration)
 burrow_add_test(frontier_planner_test SOURCES test/frontier_planner_test.cpp LIBS burrow::exploration)
+burrow_add_test(frontier_views_test SOURCES test/frontier_views_test.cpp LIBS burrow::exploration)
 burrow_add_test(battery_test SOURCES test/battery_test.cpp LIBS burrow::exploration)
 burrow_add_test(mission_state_machine_test SOURCES test/mission_state_machine_test.cpp
                 LIBS burrow::exploration)

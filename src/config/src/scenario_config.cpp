@@ -735,7 +735,7 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
       scenario::ExploreSetup e;
       if (!x.isScalar()) {
         x.rejectUnknownKeys({"base", "battery", "strategy", "waypoint_lookahead_m",
-                             "insert_period_s", "stuck_s", "goal_timeout_s", "volume_sample_s",
+                             "mission_lookahead_m", "insert_period_s", "stuck_s", "goal_timeout_s", "volume_sample_s",
                              "centreline_sample_m"});
         if (x.has("base")) {
           Vec3 b;
@@ -758,6 +758,7 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
           e.strategy = *st;
         }
         x.read("waypoint_lookahead_m", e.waypoint_lookahead_m);
+        x.read("mission_lookahead_m", e.mission_lookahead_m);
         x.read("insert_period_s", e.insert_period_s);
         x.read("stuck_s", e.stuck_s);
         x.read("goal_timeout_s", e.goal_timeout_s);

@@ -285,7 +285,8 @@ double FrontierPlanner::informationGain(const VoxelGrid3& grid, const Vec3& from
 
 ReplanResult FrontierPlanner::replan(const VoxelGrid3& grid, const FrontierIndex& index,
                                      const Vec3& vehicle_odom, const Vec3& base_odom,
-                                     double energy_left_j) {
+                                     double energy_left_j,
+                                     std::span<const std::uint8_t> excluded_by_slot) {
   ReplanResult out;
   out.frontier_cells = index.frontierCells().size();
   out.home_cost = kInf;
@@ -303,10 +304,10 @@ ReplanResult FrontierPlanner::replan(const VoxelGrid3& grid, const FrontierIndex
       out.home_known = true;
       out.home_cost = home_.cost(vi);
       std::tie(out.home_ground_m, out.home_air_m) = home_.lengthsM(vi);
-      out.energy_home_j = rates_.pathJ(out.home_ground_m, out.home_air_m);
+      out.energy_home_j = wayJ(out.home_ground_m, out.home_air_m);
     }
   }
-  std::vector<FrontierCluster> clusters = clusterFrontiers(grid, index, cluster_);
+  std::vector<FrontierCluster> clusters = clusterFrontiers(grid, index, cluster_, excluded_by_slot);
   if (clusters.empty()) {
     out.status = ReplanStatus::NoFrontier;
     return out;
@@ -327,9 +328,9 @@ ReplanResult FrontierPlanner::replan(const VoxelGrid3& grid, const FrontierIndex
     if (s.reachable) {
       any_reachable = true;
       s.path_cost = vehicle_.cost(g);
-      s.energy_j = rates_.pathJ(s.ground_m, s.air_m);
+      s.energy_j = wayJ(s.ground_m, s.air_m);
       const auto [home_ground, home_air] = home_.lengthsM(g);
-      s.energy_home_j = home_.reached(g) ? rates_.pathJ(home_ground, home_air) : kInf;
+      s.energy_home_j = home_.reached(g) ? wayJ(home_ground, home_air) : kInf;
       s.gain_m3 = informationGain(grid, c.goal_odom);
       s.affordable = std::isfinite(s.energy_home_j) && std::isfinite(energy_left_j) &&
                      s.energy_j + returnBudgetJ(return_, s.energy_home_j) <= energy_left_j;
@@ -364,6 +365,22 @@ ReplanResult FrontierPlanner::replan(const VoxelGrid3& grid, const FrontierIndex
                         : (any_reachable ? ReplanStatus::NoAffordableFrontier
                                          : ReplanStatus::NoReachableFrontier);
   return out;
+}
+
+void FrontierPlanner::setRates(const EnergyRates& rates, double min_air_share) {
+  if (std::isfinite(rates.ground_j_per_m) && std::isfinite(rates.air_j_per_m) &&
+      rates.ground_j_per_m >= 0.0 && rates.air_j_per_m >= 0.0) {
+    rates_ = rates;
+  }
+  if (min_air_share >= 0.0 && min_air_share <= 1.0) {
+    min_air_share_ = min_air_share;
+  }
+}
+
+double FrontierPlanner::wayJ(double ground_m, double air_m) const {
+  const double total = ground_m + air_m;
+  const double air = std::max(air_m, min_air_share_ * total);
+  return rates_.pathJ(total - air, air);
 }
 
 void FrontierPlanner::abandon(const Vec3& goal_odom, double radius_m) {

@@ -192,8 +192,12 @@ void ClusterParams::validate() const {
 }
 
 std::vector<FrontierCluster> clusterFrontiers(const VoxelGrid3& grid, const FrontierIndex& index,
-                                              const ClusterParams& params) {
+                                              const ClusterParams& params,
+                                              std::span<const std::uint8_t> excluded_by_slot) {
   params.validate();
+  if (!excluded_by_slot.empty() && excluded_by_slot.size() != index.frontierCells().size()) {
+    throw std::invalid_argument("clusterFrontiers: excluded_by_slot has the wrong size");
+  }
   std::vector<std::uint32_t> cells(index.frontierCells().begin(), index.frontierCells().end());
   std::sort(cells.begin(), cells.end());
   auto bucket = [&](const Index3& c) {
@@ -203,6 +207,9 @@ std::vector<FrontierCluster> clusterFrontiers(const VoxelGrid3& grid, const Fron
                            static_cast<int>(std::floor(p.z() / params.max_cluster_extent_m)));
   };
   std::vector<char> seen(index.frontierCells().size(), 0);
+  for (std::size_t k = 0; k < excluded_by_slot.size(); ++k) {
+    seen[k] = excluded_by_slot[k] != 0 ? 1 : 0;  // never a seed, never joined
+  }
   std::vector<FrontierCluster> clusters;
   std::vector<std::uint32_t> queue;
   for (const std::uint32_t seed : cells) {

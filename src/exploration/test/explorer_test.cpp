@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "burrow/core/error.hpp"
 #include "scan_helpers.hpp"
@@ -105,16 +106,35 @@ struct RunResult {
   std::vector<MissionTransition> log;
 };
 
-RunResult explore(double battery_j, bool lose_localisation, MissionCommand late_command) {
-  Explorer e(kBase, params());
+// How the stand-in moves: `mode` reported (and drained) at `speed_mps`.
+struct Motion {
+  MobilityMode mode{MobilityMode::Ground};
+  double speed_mps{1.0};
+};
+
+// The returns of a scan whose end point lies in a patch of the wall at y = 2 (x 8-10 m, z up to
+// 0.8 m) are dropped: the patch is never observed (a gap between the rings at a wall's foot).
+std::vector<Vec3f> blindPatch(std::vector<Vec3f> scan) {
+  std::erase_if(scan, [](const Vec3f& q) {
+    return q.y() > 1.95F && q.x() > 8.0F && q.x() < 10.0F && q.z() < 0.8F;
+  });
+  return scan;
+}
+
+RunResult explore(double battery_j, bool lose_localisation, MissionCommand late_command,
+                  const ExplorerParams& xp = params(), const Motion& motion = {},
+                  bool blind = false) {
+  Explorer e(kBase, xp);
   const Tunnel tunnel;
   Battery battery({.capacity_j = battery_j}, {});
   Vec3 p = kBase;
   RunResult run;
   for (int k = 0; k < 400; ++k) {
     const double t = 0.5 * k;
-    e.insertScan(boxScan(p, tunnel.lo, tunnel.hi, 0, 120, 60), p);
+    const auto scan = boxScan(p, tunnel.lo, tunnel.hi, 0, 120, 60);
+    e.insertScan(blind ? blindPatch(scan) : scan, p);
     ExplorerInput in = at(t, p, battery.remainingJ());
+    in.mode = motion.mode;
     in.localisation_ok = !(lose_localisation && k >= 20);
     in.command = k >= 30 ? late_command : MissionCommand::Continue;
     in.landed = e.mission().state() == MissionState::Land;
@@ -133,14 +153,17 @@ RunResult explore(double battery_j, bool lose_localisation, MissionCommand late_
     }
     Vec3 d = target - p;
     d.z() = 0.0;  // rolling
-    const double step = std::min(0.5, d.norm());
+    const double step = std::min(0.5 * motion.speed_mps, d.norm());
     if (step > 1e-9) {
       p += d.normalized() * step;
     }
-    battery.drain(MobilityMode::Ground, 1.0, 0.0, 0.5);
+    battery.drain(motion.mode, motion.speed_mps, 0.0, 0.5);
+    if (battery.empty()) {
+      break;
+    }
     run.max_x = std::max(run.max_x, p.x());
   }
-  run.outcome = e.mission().outcome();
+  run.outcome = battery.empty() ? MissionOutcome::BatteryEmpty : e.mission().outcome();
   run.min_energy_j = battery.remainingJ();
   run.log = e.mission().transitions();
   return run;
@@ -178,9 +201,61 @@ TEST(Explorer, AfterALocalisationLossTheTrailLeadsHome) {
   EXPECT_EQ(run.outcome, MissionOutcome::Returned) << logText(run.log);
 }
 
+// Issue 19: the hybrid mission flew where the exploration map's path home rolls, and the return
+// budget, costed on the map path's roll / fly mix, ran the battery empty on the way home. Here the
+// mobility layer flies the whole way along the tunnel floor (the map path home rolls) with a small
+// reserve: costed on the map path's mix, the return comes too late.
+TEST(Explorer, TheWayHomeIsCostedAtTheMixTheVehicleFlew) {
+  ExplorerParams p = params();
+  p.mission.ret.reserve_j = 2000.0;
+  const Motion flying{MobilityMode::Aerial, 1.0};
+  p.realised_rates = false;
+  const RunResult nominal = explore(14000.0, false, MissionCommand::Continue, p, flying);
+  EXPECT_EQ(nominal.outcome, MissionOutcome::BatteryEmpty) << logText(nominal.log);
+  p.realised_rates = true;
+  const RunResult realised = explore(14000.0, false, MissionCommand::Continue, p, flying);
+  EXPECT_EQ(realised.outcome, MissionOutcome::Returned) << logText(realised.log);
+  EXPECT_GT(realised.min_energy_j, 0.5 * p.mission.ret.reserve_j);
+}
+
+// Flying at half the cruise speed draws about twice the nominal energy per metre (hover power):
+// the realised rate, not the nominal one, costs the way home.
+TEST(Explorer, TheWayHomeIsCostedAtTheRealisedEnergyPerMetre) {
+  ExplorerParams p = params();
+  p.mission.ret.reserve_j = 2000.0;
+  const Motion slow{MobilityMode::Aerial, 0.5};
+  p.realised_rates = false;
+  const RunResult nominal = explore(14000.0, false, MissionCommand::Continue, p, slow);
+  EXPECT_EQ(nominal.outcome, MissionOutcome::BatteryEmpty) << logText(nominal.log);
+  p.realised_rates = true;
+  const RunResult realised = explore(14000.0, false, MissionCommand::Continue, p, slow);
+  EXPECT_EQ(realised.outcome, MissionOutcome::Returned) << logText(realised.log);
+  EXPECT_GT(realised.min_energy_j, 0.5 * p.mission.ret.reserve_j);
+}
+
+// A patch of wall never observed (its returns are lost) is a frontier the vehicle cannot resolve
+// by going there: it keeps the mission busy. Once the patch was in view from a few poses it is no
+// frontier, and the vehicle comes home with the tunnel explored.
+TEST(Explorer, AFrontierTheSensorCannotResolveDoesNotKeepItOut) {
+  ExplorerParams p = params();
+  p.views.enabled = false;
+  const RunResult kept = explore(300000.0, false, MissionCommand::Continue, p, {}, true);
+  EXPECT_NE(kept.outcome, MissionOutcome::Returned) << logText(kept.log);
+  p.views.enabled = true;
+  const RunResult dropped = explore(300000.0, false, MissionCommand::Continue, p, {}, true);
+  EXPECT_EQ(dropped.outcome, MissionOutcome::Returned) << logText(dropped.log);
+  EXPECT_GT(dropped.max_x, 14.0);
+}
+
 TEST(Explorer, Validation) {
   ExplorerParams p;
   p.trail_spacing_m = 0.0;
+  EXPECT_THROW(Explorer(kBase, p), ConfigError);
+  p = ExplorerParams{};
+  p.realised_rate_min_m = 0.0;
+  EXPECT_THROW(Explorer(kBase, p), ConfigError);
+  p = ExplorerParams{};
+  p.views.views_to_exclude = 0;
   EXPECT_THROW(Explorer(kBase, p), ConfigError);
 }
 

@@ -468,6 +468,13 @@ void HybridMission::send(const ServiceRequest& request, double t) {
   }
 }
 
+void HybridMission::setFollowWalls(bool on) {
+  if (follow_walls_ && !on) {
+    next_replan_t_ = -std::numeric_limits<double>::infinity();  // plan towards the goal now
+  }
+  follow_walls_ = on;
+}
+
 void HybridMission::setGoal(const Vec3& goal_odom) {
   goal_odom_ = goal_odom;
   next_replan_t_ = -std::numeric_limits<double>::infinity();
@@ -901,6 +908,17 @@ MissionCommand HybridMission::update(const std::optional<State>& odom, const Cle
     out = services_.update(*odom, clearance, planner_status, t);
   }
   const MobilityServiceMode mode = services_.mode();
+  if (follow_walls_ && !isTransition(mode) && mobilityModeOf(mode) == MobilityMode::Ground) {
+    queue_.clear();
+    vertical_fly_to_ = false;
+    if (mode != MobilityServiceMode::DriveForward) {
+      send(ServiceRequest::driveForward(), t);
+    }
+    cmd.use_planner = true;
+    cmd.goal = Goal::wallFollowing();
+    cmd.mode = MobilityMode::Ground;
+    return cmd;
+  }
   const bool planner_stuck = planner_status == PlannerStatus::Stuck && usesPlanner(mode);
   if (!isTransition(mode) && (t + 1e-9 >= next_replan_t_ || completed || planner_stuck)) {
     replan(*odom, clearance, t, bottom_cloud);

@@ -201,5 +201,31 @@ TEST(HybridMission, TakesOffOnlyWhereTheColumnAboveTheBodyIsFree) {
   EXPECT_GT(r.min_clearance_m, 0.0);
 }
 
+// Issue 19's hybrid wall-following baseline: with no goal the mission rolls along the walls (no
+// replan, the local planner's wall-following goal, Drive forward), and plans towards its goal
+// again as soon as wall following is switched off.
+TEST(HybridMission, FollowsWallsWithoutAGoalUntilToldOtherwise) {
+  mission::HybridMission m(mission::HybridSetup{}, Vec3(10.0, 0.0, 0.3), 0.0, 3.0);
+  State s;
+  s.position = Vec3(0.0, 0.0, 0.2);
+  m.onOdometry(s);
+  m.setFollowWalls(true);
+  EXPECT_TRUE(m.followsWalls());
+  for (int k = 0; k < 30; ++k) {
+    s.stamp = 0.1 * k;
+    const mission::MissionCommand cmd = m.update(s, Clearance{}, PlannerStatus::Running, s.stamp, {});
+    ASSERT_TRUE(cmd.use_planner);
+    EXPECT_EQ(cmd.mode, MobilityMode::Ground);
+    EXPECT_EQ(cmd.goal.frame, Frame::GravityAlignedBody);
+    EXPECT_EQ(cmd.goal.position, Goal::wallFollowing().position);
+  }
+  EXPECT_EQ(m.stats().replans, 0U);
+  EXPECT_EQ(m.serviceMode(), MobilityServiceMode::DriveForward);
+  m.setFollowWalls(false);
+  s.stamp = 3.0;
+  (void)m.update(s, Clearance{}, PlannerStatus::Running, s.stamp, {});
+  EXPECT_EQ(m.stats().replans, 1U);
+}
+
 }  // namespace
 }  // namespace burrow::scenario

@@ -79,27 +79,46 @@ ExploreRun::ExploreRun(const ExploreSetup& setup, RunMode mode, const Vec3& base
   }
 }
 
-Vec3 ExploreRun::carrot(const Vec3& position) const {
-  if (path_.empty()) {
-    return last_out_.goal_odom.value_or(position);
+Vec3 ExploreRun::carrot(const std::vector<Vec3>& path, const Vec3& position, double lookahead_m,
+                        const Vec3& fallback) {
+  if (path.empty()) {
+    return fallback;
   }
   std::size_t nearest = 0;
-  double best = (path_[0] - position).squaredNorm();
-  for (std::size_t i = 1; i < path_.size(); ++i) {
-    const double d = (path_[i] - position).squaredNorm();
+  double best = (path[0] - position).squaredNorm();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double d = (path[i] - position).squaredNorm();
     if (d < best) {
       best = d;
       nearest = i;
     }
   }
-  double left = setup_.waypoint_lookahead_m;
-  for (std::size_t i = nearest + 1; i < path_.size(); ++i) {
-    left -= (path_[i] - path_[i - 1]).norm();
+  double left = lookahead_m;
+  for (std::size_t i = nearest + 1; i < path.size(); ++i) {
+    left -= (path[i] - path[i - 1]).norm();
     if (left <= 0.0) {
-      return path_[i];
+      return path[i];
     }
   }
-  return path_.back();
+  return path.back();
+}
+
+std::vector<Vec3> ExploreRun::fieldPath(const exploration::CostField& field,
+                                        const Vec3& from) const {
+  std::vector<Vec3> out;
+  const VoxelGrid3& grid = explorer_.map().grid();
+  const auto cell = grid.find(from);
+  if (!cell) {
+    return out;
+  }
+  for (const auto c : field.pathToSource(grid.linear(*cell))) {
+    Vec3 p = grid.center(grid.unlinear(c));
+    if (mode_ == RunMode::Aerial && explorer_.map().frontiers().nodeClass(c) != NodeClass::Air) {
+      p.z() += 0.8;  // fly above the rolling layer
+    }
+    out.push_back(p);
+  }
+  return out;
 }
 
 ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
@@ -117,7 +136,7 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
     for (const auto& p : in.cloud.points) {
       points_.push_back(R * p.xyz() + o);
     }
-    explorer_.insertScan(points_, T_odom_sensor.translation());
+    explorer_.insertScan(points_, T_odom_sensor);
     last_insert_ = in.t;
   }
   exploration::ExplorerInput e;
@@ -163,30 +182,30 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
     seen_replans_ = explorer_.replanCount();
     path_.clear();
     const auto& r = explorer_.lastReplan();
-    const VoxelGrid3& grid = explorer_.map().grid();
     if (r.best) {
-      const auto cell = grid.find(r.frontiers[*r.best].cluster.goal_odom);
-      if (cell) {
-        const auto cells = explorer_.planner().vehicleField().pathToSource(grid.linear(*cell));
-        for (auto it = cells.rbegin(); it != cells.rend(); ++it) {
-          Vec3 p = grid.center(grid.unlinear(*it));
-          if (mode_ == RunMode::Aerial &&
-              explorer_.map().frontiers().nodeClass(*it) != NodeClass::Air) {
-            p.z() += 0.8;  // fly above the rolling layer
-          }
-          path_.push_back(p);
-        }
-      }
+      path_ = fieldPath(explorer_.planner().vehicleField(), r.frontiers[*r.best].cluster.goal_odom);
+      std::reverse(path_.begin(), path_.end());  // vehicle first
+    }
+    home_path_.clear();
+    if (r.home_known && explorer_.map().trusted()) {
+      home_path_ = fieldPath(explorer_.planner().homeField(), s.position);  // vehicle first
     }
   }
+  // The hybrid mission plans on its own local grid (16 m around the vehicle) towards the goal it
+  // is given: a far goal handed as it is (a frontier or the base behind bends, loops and shafts)
+  // is clamped into that grid as the crow flies. It gets a point along the exploration map's way.
+  const double mission_ahead = setup_.mission_lookahead_m;
   const bool walls = setup_.strategy == ExploreStrategy::WallFollowing;
   cmd.mode = last_out_.mode;
   switch (last_out_.state) {
     case MissionState::TransitionToFrontier:
       cmd.hold = false;
-      cmd.goal = walls ? Goal::wallFollowing() : Goal::inOdometry(carrot(s.position));
-      if (last_out_.goal_odom) {
-        cmd.mission_goal_odom = *last_out_.goal_odom;
+      cmd.goal = walls ? Goal::wallFollowing()
+                       : Goal::inOdometry(carrot(path_, s.position, setup_.waypoint_lookahead_m,
+                                                 last_out_.goal_odom.value_or(s.position)));
+      cmd.follow_walls = walls;
+      if (last_out_.goal_odom && !walls) {
+        cmd.mission_goal_odom = carrot(path_, s.position, mission_ahead, *last_out_.goal_odom);
       }
       break;
     case MissionState::PushFrontier: {
@@ -196,7 +215,10 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
         ahead.z() = s.position.z();
       }
       cmd.goal = walls ? Goal::wallFollowing() : Goal::inOdometry(ahead);
-      cmd.mission_goal_odom = ahead;
+      cmd.follow_walls = walls;
+      if (!walls) {
+        cmd.mission_goal_odom = ahead;
+      }
       break;
     }
     case MissionState::ReturnToBase: {
@@ -210,7 +232,12 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
         }
       }
       cmd.goal = Goal::inOdometry(wp);
-      cmd.mission_goal_odom = base_;
+      if (walls || home_path_.empty()) {
+        const auto t = explorer_.trail().homeWaypoint(s.position, mission_ahead);
+        cmd.mission_goal_odom = t ? t->position_odom : base_;
+      } else {
+        cmd.mission_goal_odom = carrot(home_path_, s.position, mission_ahead, base_);
+      }
       break;
     }
     default:

@@ -37,6 +37,8 @@ struct ExploreCommand {
   MobilityMode mode{MobilityMode::Ground};  ///< the explorer's mode for the goal
   /// Hybrid runs: a new goal for the hybrid mission (odometry frame), set when it moved > 1 m.
   std::optional<Vec3> mission_goal_odom;
+  /// Hybrid runs: the hybrid mission follows walls without a goal (wall_following, exploring).
+  bool follow_walls{false};
 };
 
 /// Drives the explorer for one run. Not thread safe.
@@ -61,7 +63,13 @@ class ExploreRun {
   [[nodiscard]] const exploration::Explorer& explorer() const { return explorer_; }
 
  private:
-  [[nodiscard]] Vec3 carrot(const Vec3& position) const;
+  /// The point `lookahead_m` along `path` from its point nearest `position` (the path's end, or
+  /// `fallback` when the path is empty).
+  [[nodiscard]] static Vec3 carrot(const std::vector<Vec3>& path, const Vec3& position,
+                                   double lookahead_m, const Vec3& fallback);
+  /// The exploration map's path (cell centres) from the vehicle's cell to the source of `field`.
+  [[nodiscard]] std::vector<Vec3> fieldPath(const exploration::CostField& field,
+                                            const Vec3& from) const;
 
   ExploreSetup setup_;
   RunMode mode_;
@@ -69,6 +77,7 @@ class ExploreRun {
   exploration::Explorer explorer_;
   std::size_t seen_replans_{0};
   std::vector<Vec3> path_;  // vehicle -> frontier goal on the exploration map (odometry frame)
+  std::vector<Vec3> home_path_;  // vehicle -> base on the exploration map (odometry frame)
   std::vector<Vec3> centreline_odom_;  // samples the mode can reach
   std::vector<double> centreline_w_;   // metres each sample stands for
   double centreline_m_{0.0};

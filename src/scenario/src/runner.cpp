@@ -293,6 +293,9 @@ struct EnvironmentRun::Impl {
                            odometry.localisationLost(truth.stamp),
                            late(stuck_since) || late(mission_stuck_since), result.energy_j,
                            truth.velocity.norm()});
+      if (mission) {
+        mission->setFollowWalls(xc->follow_walls && !xc->hold);
+      }
       if (mission && xc->mission_goal_odom) {
         mission->setGoal(*xc->mission_goal_odom);
       } else if (!mission && !xc->hold) {

@@ -176,6 +176,7 @@ void ExploreSetup::validate() const {
     }
   };
   positive("waypoint_lookahead_m", waypoint_lookahead_m);
+  positive("mission_lookahead_m", mission_lookahead_m);
   positive("stuck_s", stuck_s);
   positive("goal_timeout_s", goal_timeout_s);
   positive("volume_sample_s", volume_sample_s);

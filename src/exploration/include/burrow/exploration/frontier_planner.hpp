@@ -10,7 +10,8 @@
 /// vehicle and for each frontier). Then, for each cluster:
 ///   gain   = unknown volume seen from the goal by `gain_rays` rays up to `gain_range_m` (rays stop
 ///            at an occupied cell; cells beyond the grid count as unknown), capped at max_gain_m3;
-///   energy = rolled m x ground J/m + flown m x air J/m (EnergyRates);
+///   energy = rolled m x ground J/m + flown m x air J/m (EnergyRates; setRates() may raise the
+///            share flown);
 ///   score  = gain_weight_per_m3 x gain - cost_weight x path cost - energy_weight_per_kj x energy;
 /// a frontier is *affordable* when energy there + ReturnParams budget of the energy home from it
 /// fits the energy left. The best affordable frontier with gain >= min_gain_m3 is the goal.
@@ -19,6 +20,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -146,9 +148,11 @@ class FrontierPlanner {
   /// @param vehicle_odom, base_odom positions [m], odometry frame (the base may lie off the map:
   ///        then the way home is unknown)
   /// @param energy_left_j the battery's remaining energy [J]
+  /// @param excluded_by_slot frontier cells left out of the clusters (clusterFrontiers)
   [[nodiscard]] ReplanResult replan(const VoxelGrid3& grid, const FrontierIndex& index,
                                     const Vec3& vehicle_odom, const Vec3& base_odom,
-                                    double energy_left_j);
+                                    double energy_left_j,
+                                    std::span<const std::uint8_t> excluded_by_slot = {});
 
   /// Unknown volume visible from `from_odom` [m^3] (the gain model above).
   [[nodiscard]] double informationGain(const VoxelGrid3& grid, const Vec3& from_odom);
@@ -163,13 +167,21 @@ class FrontierPlanner {
   [[nodiscard]] const CostField& homeField() const { return home_; }
   [[nodiscard]] const CostField& vehicleField() const { return vehicle_; }
   [[nodiscard]] const EnergyRates& rates() const { return rates_; }
+  /// Replaces the energy per metre of each mode used from the next replan on (for instance the
+  /// rates the vehicle has realised so far, Explorer), and the smallest share of every way (to a
+  /// frontier, home) costed as flown, in [0, 1]. Non-finite or negative values are ignored.
+  void setRates(const EnergyRates& rates, double min_air_share = 0.0);
+  [[nodiscard]] double minAirShare() const { return min_air_share_; }
   [[nodiscard]] const ReturnParams& returnParams() const { return return_; }
 
  private:
+  [[nodiscard]] double wayJ(double ground_m, double air_m) const;
+
   ClusterParams cluster_;
   FrontierScoreParams score_;
   ReturnParams return_;
   EnergyRates rates_;
+  double min_air_share_{0.0};
   std::vector<Vec3> rays_;
   std::vector<std::uint32_t> seen_;
   std::uint32_t seen_stamp_{0};

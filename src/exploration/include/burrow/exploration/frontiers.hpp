@@ -139,8 +139,11 @@ struct FrontierCluster {
 
 /// Clusters the index's frontier cells. Deterministic: clusters are ordered by their smallest
 /// linear index and every cluster's cells are sorted. @throws ConfigError if `params` is invalid.
-[[nodiscard]] std::vector<FrontierCluster> clusterFrontiers(const VoxelGrid3& grid,
-                                                            const FrontierIndex& index,
-                                                            const ClusterParams& params = {});
+/// @param excluded_by_slot empty, or one entry per frontierCells() slot: a non-zero entry leaves
+///        that cell out as if it were no frontier cell (FrontierViews::excludedSlots: cells the
+///        sensor cannot resolve)
+[[nodiscard]] std::vector<FrontierCluster> clusterFrontiers(
+    const VoxelGrid3& grid, const FrontierIndex& index, const ClusterParams& params = {},
+    std::span<const std::uint8_t> excluded_by_slot = {});
 
 }  // namespace burrow::exploration

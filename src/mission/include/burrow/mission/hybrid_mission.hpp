@@ -94,6 +94,13 @@ class HybridMission {
   /// map, the terrain and the mobility service state are kept.
   /// The roll / fly switch budget and progress carry over to the new goal.
   void setGoal(const Vec3& goal_odom);
+  /// Wall following without a goal (the thesis's "navigate on without a goal"; issue 19's
+  /// wall-following baseline for hybrid runs). While on and rolling (or idle on the ground),
+  /// update() does not replan: it hands the local planner Goal::wallFollowing() in ground mode
+  /// (Drive forward for the mobility services). A vehicle in the air (or taking off / landing)
+  /// carries on towards the mission goal until it rolls. Off: the next update() replans.
+  void setFollowWalls(bool on);
+  [[nodiscard]] bool followsWalls() const { return follow_walls_; }
   /// The roll / fly hysteresis (switch count, budget, progress).
   [[nodiscard]] const ModeHysteresis& hysteresis() const { return roll_fly_.hysteresis(); }
 
@@ -139,6 +146,7 @@ class HybridMission {
   std::uint64_t last_reset_count_{0};
   std::optional<double> rolling_contact_z_;
   bool vertical_fly_to_{false};  ///< the last plan asked for a climb / descent in place
+  bool follow_walls_{false};     ///< setFollowWalls()
   std::optional<double> stuck_since_;
   std::optional<double> no_path_since_;
   /// Since when take-offs are held for a column that is not free [s], and the distance to the

@@ -180,6 +180,10 @@ struct ExploreSetup {
   /// The local planner's goal is this far along the exploration map's path to the frontier (or
   /// home) [m], > 0.
   double waypoint_lookahead_m{3.0};
+  /// Hybrid runs: the hybrid mission's goal is this far along the exploration map's path to the
+  /// frontier (or home) [m], > 0; inside the mission's A* grid (16 m around the vehicle), so the
+  /// mission follows the map's way instead of heading for a far goal as the crow flies.
+  double mission_lookahead_m{6.0};
   /// Scans go into the exploration map at most this often [s], >= 0 (0: every scan).
   double insert_period_s{0.2};
   /// The planner (or the hybrid mission) reporting stuck this long tells the explorer `stuck`,
