@@ -735,8 +735,8 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
       scenario::ExploreSetup e;
       if (!x.isScalar()) {
         x.rejectUnknownKeys({"base", "battery", "strategy", "waypoint_lookahead_m",
-                             "mission_lookahead_m", "insert_period_s", "stuck_s", "goal_timeout_s", "volume_sample_s",
-                             "centreline_sample_m"});
+                             "mission_lookahead_m", "insert_period_s", "stuck_s", "goal_timeout_s",
+                             "volume_sample_s", "centreline_sample_m"});
         if (x.has("base")) {
           Vec3 b;
           x.read("base", b);

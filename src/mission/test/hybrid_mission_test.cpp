@@ -213,7 +213,8 @@ TEST(HybridMission, FollowsWallsWithoutAGoalUntilToldOtherwise) {
   EXPECT_TRUE(m.followsWalls());
   for (int k = 0; k < 30; ++k) {
     s.stamp = 0.1 * k;
-    const mission::MissionCommand cmd = m.update(s, Clearance{}, PlannerStatus::Running, s.stamp, {});
+    const mission::MissionCommand cmd =
+        m.update(s, Clearance{}, PlannerStatus::Running, s.stamp, {});
     ASSERT_TRUE(cmd.use_planner);
     EXPECT_EQ(cmd.mode, MobilityMode::Ground);
     EXPECT_EQ(cmd.goal.frame, Frame::GravityAlignedBody);

@@ -77,7 +77,7 @@ class ExploreRun {
   exploration::Explorer explorer_;
   std::size_t seen_replans_{0};
   std::vector<Vec3> path_;  // vehicle -> frontier goal on the exploration map (odometry frame)
-  std::vector<Vec3> home_path_;  // vehicle -> base on the exploration map (odometry frame)
+  std::vector<Vec3> home_path_;        // vehicle -> base on the exploration map (odometry frame)
   std::vector<Vec3> centreline_odom_;  // samples the mode can reach
   std::vector<double> centreline_w_;   // metres each sample stands for
   double centreline_m_{0.0};
