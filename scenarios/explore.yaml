@@ -28,63 +28,63 @@ defaults:
       motion_primitives:
         goal_primitive: true
 environments:
-  - {name: net01_frontier_score, generator: {type: tunnel_network_family, seed: 1}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net01_nearest_frontier, generator: {type: tunnel_network_family, seed: 1}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net01_wall_following, generator: {type: tunnel_network_family, seed: 1}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net02_frontier_score, generator: {type: tunnel_network_family, seed: 2}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net02_nearest_frontier, generator: {type: tunnel_network_family, seed: 2}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net02_wall_following, generator: {type: tunnel_network_family, seed: 2}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net03_frontier_score, generator: {type: tunnel_network_family, seed: 3}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net03_nearest_frontier, generator: {type: tunnel_network_family, seed: 3}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net03_wall_following, generator: {type: tunnel_network_family, seed: 3}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net04_frontier_score, generator: {type: tunnel_network_family, seed: 4}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net04_nearest_frontier, generator: {type: tunnel_network_family, seed: 4}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net04_wall_following, generator: {type: tunnel_network_family, seed: 4}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net05_frontier_score, generator: {type: tunnel_network_family, seed: 5}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net05_nearest_frontier, generator: {type: tunnel_network_family, seed: 5}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net05_wall_following, generator: {type: tunnel_network_family, seed: 5}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net06_frontier_score, generator: {type: tunnel_network_family, seed: 6}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net06_nearest_frontier, generator: {type: tunnel_network_family, seed: 6}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net06_wall_following, generator: {type: tunnel_network_family, seed: 6}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net07_frontier_score, generator: {type: tunnel_network_family, seed: 7}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net07_nearest_frontier, generator: {type: tunnel_network_family, seed: 7}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net07_wall_following, generator: {type: tunnel_network_family, seed: 7}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net08_frontier_score, generator: {type: tunnel_network_family, seed: 8}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net08_nearest_frontier, generator: {type: tunnel_network_family, seed: 8}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net08_wall_following, generator: {type: tunnel_network_family, seed: 8}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net09_frontier_score, generator: {type: tunnel_network_family, seed: 9}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net09_nearest_frontier, generator: {type: tunnel_network_family, seed: 9}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net09_wall_following, generator: {type: tunnel_network_family, seed: 9}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net10_frontier_score, generator: {type: tunnel_network_family, seed: 10}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net10_nearest_frontier, generator: {type: tunnel_network_family, seed: 10}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net10_wall_following, generator: {type: tunnel_network_family, seed: 10}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net11_frontier_score, generator: {type: tunnel_network_family, seed: 11}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net11_nearest_frontier, generator: {type: tunnel_network_family, seed: 11}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net11_wall_following, generator: {type: tunnel_network_family, seed: 11}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net12_frontier_score, generator: {type: tunnel_network_family, seed: 12}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net12_nearest_frontier, generator: {type: tunnel_network_family, seed: 12}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net12_wall_following, generator: {type: tunnel_network_family, seed: 12}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net13_frontier_score, generator: {type: tunnel_network_family, seed: 13}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net13_nearest_frontier, generator: {type: tunnel_network_family, seed: 13}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net13_wall_following, generator: {type: tunnel_network_family, seed: 13}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net14_frontier_score, generator: {type: tunnel_network_family, seed: 14}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net14_nearest_frontier, generator: {type: tunnel_network_family, seed: 14}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net14_wall_following, generator: {type: tunnel_network_family, seed: 14}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net15_frontier_score, generator: {type: tunnel_network_family, seed: 15}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net15_nearest_frontier, generator: {type: tunnel_network_family, seed: 15}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net15_wall_following, generator: {type: tunnel_network_family, seed: 15}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net16_frontier_score, generator: {type: tunnel_network_family, seed: 16}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net16_nearest_frontier, generator: {type: tunnel_network_family, seed: 16}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net16_wall_following, generator: {type: tunnel_network_family, seed: 16}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net17_frontier_score, generator: {type: tunnel_network_family, seed: 17}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net17_nearest_frontier, generator: {type: tunnel_network_family, seed: 17}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net17_wall_following, generator: {type: tunnel_network_family, seed: 17}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net18_frontier_score, generator: {type: tunnel_network_family, seed: 18}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net18_nearest_frontier, generator: {type: tunnel_network_family, seed: 18}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net18_wall_following, generator: {type: tunnel_network_family, seed: 18}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net19_frontier_score, generator: {type: tunnel_network_family, seed: 19}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net19_nearest_frontier, generator: {type: tunnel_network_family, seed: 19}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net19_wall_following, generator: {type: tunnel_network_family, seed: 19}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
-  - {name: net20_frontier_score, generator: {type: tunnel_network_family, seed: 20}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}}}}
-  - {name: net20_nearest_frontier, generator: {type: tunnel_network_family, seed: 20}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}}}}
-  - {name: net20_wall_following, generator: {type: tunnel_network_family, seed: 20}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}}}}
+  - {name: net01_frontier_score, generator: {type: tunnel_network_family, seed: 1}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net01_nearest_frontier, generator: {type: tunnel_network_family, seed: 1}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net01_wall_following, generator: {type: tunnel_network_family, seed: 1}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net02_frontier_score, generator: {type: tunnel_network_family, seed: 2}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net02_nearest_frontier, generator: {type: tunnel_network_family, seed: 2}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net02_wall_following, generator: {type: tunnel_network_family, seed: 2}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net03_frontier_score, generator: {type: tunnel_network_family, seed: 3}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net03_nearest_frontier, generator: {type: tunnel_network_family, seed: 3}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net03_wall_following, generator: {type: tunnel_network_family, seed: 3}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net04_frontier_score, generator: {type: tunnel_network_family, seed: 4}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net04_nearest_frontier, generator: {type: tunnel_network_family, seed: 4}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net04_wall_following, generator: {type: tunnel_network_family, seed: 4}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net05_frontier_score, generator: {type: tunnel_network_family, seed: 5}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net05_nearest_frontier, generator: {type: tunnel_network_family, seed: 5}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net05_wall_following, generator: {type: tunnel_network_family, seed: 5}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net06_frontier_score, generator: {type: tunnel_network_family, seed: 6}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net06_nearest_frontier, generator: {type: tunnel_network_family, seed: 6}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net06_wall_following, generator: {type: tunnel_network_family, seed: 6}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net07_frontier_score, generator: {type: tunnel_network_family, seed: 7}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net07_nearest_frontier, generator: {type: tunnel_network_family, seed: 7}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net07_wall_following, generator: {type: tunnel_network_family, seed: 7}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net08_frontier_score, generator: {type: tunnel_network_family, seed: 8}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net08_nearest_frontier, generator: {type: tunnel_network_family, seed: 8}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net08_wall_following, generator: {type: tunnel_network_family, seed: 8}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net09_frontier_score, generator: {type: tunnel_network_family, seed: 9}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net09_nearest_frontier, generator: {type: tunnel_network_family, seed: 9}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net09_wall_following, generator: {type: tunnel_network_family, seed: 9}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net10_frontier_score, generator: {type: tunnel_network_family, seed: 10}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net10_nearest_frontier, generator: {type: tunnel_network_family, seed: 10}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net10_wall_following, generator: {type: tunnel_network_family, seed: 10}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net11_frontier_score, generator: {type: tunnel_network_family, seed: 11}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net11_nearest_frontier, generator: {type: tunnel_network_family, seed: 11}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net11_wall_following, generator: {type: tunnel_network_family, seed: 11}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net12_frontier_score, generator: {type: tunnel_network_family, seed: 12}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net12_nearest_frontier, generator: {type: tunnel_network_family, seed: 12}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net12_wall_following, generator: {type: tunnel_network_family, seed: 12}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net13_frontier_score, generator: {type: tunnel_network_family, seed: 13}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net13_nearest_frontier, generator: {type: tunnel_network_family, seed: 13}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net13_wall_following, generator: {type: tunnel_network_family, seed: 13}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net14_frontier_score, generator: {type: tunnel_network_family, seed: 14}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net14_nearest_frontier, generator: {type: tunnel_network_family, seed: 14}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net14_wall_following, generator: {type: tunnel_network_family, seed: 14}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net15_frontier_score, generator: {type: tunnel_network_family, seed: 15}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net15_nearest_frontier, generator: {type: tunnel_network_family, seed: 15}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net15_wall_following, generator: {type: tunnel_network_family, seed: 15}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net16_frontier_score, generator: {type: tunnel_network_family, seed: 16}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net16_nearest_frontier, generator: {type: tunnel_network_family, seed: 16}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net16_wall_following, generator: {type: tunnel_network_family, seed: 16}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net17_frontier_score, generator: {type: tunnel_network_family, seed: 17}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net17_nearest_frontier, generator: {type: tunnel_network_family, seed: 17}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net17_wall_following, generator: {type: tunnel_network_family, seed: 17}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net18_frontier_score, generator: {type: tunnel_network_family, seed: 18}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net18_nearest_frontier, generator: {type: tunnel_network_family, seed: 18}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net18_wall_following, generator: {type: tunnel_network_family, seed: 18}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net19_frontier_score, generator: {type: tunnel_network_family, seed: 19}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net19_nearest_frontier, generator: {type: tunnel_network_family, seed: 19}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net19_wall_following, generator: {type: tunnel_network_family, seed: 19}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net20_frontier_score, generator: {type: tunnel_network_family, seed: 20}, goal: {explore: {strategy: frontier_score, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net20_nearest_frontier, generator: {type: tunnel_network_family, seed: 20}, goal: {explore: {strategy: nearest_frontier, battery: {capacity_j: 100000}, time_limit_s: 420}}}
+  - {name: net20_wall_following, generator: {type: tunnel_network_family, seed: 20}, goal: {explore: {strategy: wall_following, battery: {capacity_j: 100000}, time_limit_s: 420}}}

@@ -735,8 +735,8 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
       scenario::ExploreSetup e;
       if (!x.isScalar()) {
         x.rejectUnknownKeys({"base", "battery", "strategy", "waypoint_lookahead_m",
-                             "mission_lookahead_m", "insert_period_s", "stuck_s", "goal_timeout_s",
-                             "volume_sample_s", "centreline_sample_m"});
+                             "mission_lookahead_m", "time_limit_s", "insert_period_s", "stuck_s",
+                             "goal_timeout_s", "volume_sample_s", "centreline_sample_m"});
         if (x.has("base")) {
           Vec3 b;
           x.read("base", b);
@@ -759,6 +759,11 @@ void readEnvironmentOptions(const YamlNode& n, ScenarioEnvironment& env, bool al
         }
         x.read("waypoint_lookahead_m", e.waypoint_lookahead_m);
         x.read("mission_lookahead_m", e.mission_lookahead_m);
+        if (x.has("time_limit_s")) {
+          double limit = 0.0;
+          x.read("time_limit_s", limit);
+          e.time_limit_s = limit;
+        }
         x.read("insert_period_s", e.insert_period_s);
         x.read("stuck_s", e.stuck_s);
         x.read("goal_timeout_s", e.goal_timeout_s);

@@ -256,7 +256,8 @@ environments:
   - name: a
     generator: {type: tunnel_network, length_m: 80, shaft_probability: 0, seed: 4}
     goal: {explore: {base: [0.5, 0, 0.2], battery: {capacity_j: 90000, initial_fraction: 0.8},
-                     strategy: nearest_frontier, waypoint_lookahead_m: 2.5, goal_timeout_s: 12}}
+                     strategy: nearest_frontier, waypoint_lookahead_m: 2.5, goal_timeout_s: 12,
+                     mission_lookahead_m: 5, time_limit_s: 300}}
   - name: b
     generator: {type: tunnel_network_family, seed: 9}
     goal: explore
@@ -275,14 +276,19 @@ environments:
   EXPECT_DOUBLE_EQ(x->battery.initial_fraction, 0.8);
   EXPECT_DOUBLE_EQ(x->waypoint_lookahead_m, 2.5);
   EXPECT_DOUBLE_EQ(x->goal_timeout_s, 12.0);
+  EXPECT_DOUBLE_EQ(x->mission_lookahead_m, 5.0);
+  ASSERT_TRUE(x->time_limit_s.has_value());
+  EXPECT_DOUBLE_EQ(*x->time_limit_s, 300.0);
   const auto& b =
       std::get<scenario::TunnelNetworkFamilyParams>(*s.environments.at(1).source.generator);
   EXPECT_EQ(b.seed, 9U);
   ASSERT_TRUE(s.environments.at(1).explore.has_value());
   EXPECT_EQ(s.environments.at(1).explore->strategy, scenario::ExploreStrategy::FrontierScore);
+  EXPECT_FALSE(s.environments.at(1).explore->time_limit_s.has_value());
   for (const char* bad_goal :
        {"{explore: {strategy: greedy}}", "{explore: {battery: {capacity_j: -1}}}",
-        "{explore: {stuck_s: 0}}", "{explore: {bogus: 1}}", "explorer"}) {
+        "{explore: {stuck_s: 0}}", "{explore: {bogus: 1}}", "{explore: {time_limit_s: 0}}",
+        "{explore: {mission_lookahead_m: -1}}", "explorer"}) {
     const auto bad =
         writeTemp("bad_explore.yaml",
                   std::string("environments:\n  - name: a\n    goal: ") + bad_goal + "\n");

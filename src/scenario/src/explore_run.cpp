@@ -148,6 +148,19 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
   e.localisation_ok = !in.localisation_lost;
   e.stuck = in.stuck;
   e.landed = last_out_.state == MissionState::Land && in.speed_mps < 0.05;
+  if (last_position_) {
+    travelled_m_ += (s.position - *last_position_).norm();
+  }
+  last_position_ = s.position;
+  if (setup_.time_limit_s && !time_up_) {
+    const auto& r = explorer_.lastReplan();
+    const double speed = std::max(0.3, in.t > 0.0 ? travelled_m_ / in.t : 0.0);
+    const double home_s = r.home_known ? (r.home_ground_m + r.home_air_m) / speed : 0.0;
+    time_up_ = in.t + 1.5 * home_s + 20.0 >= *setup_.time_limit_s;
+  }
+  if (time_up_) {
+    e.command = exploration::MissionCommand::ReturnHome;
+  }
   last_out_ = explorer_.step(e);
   // A goal the vehicle stays near without the frontier going away (or never reaches) is
   // abandoned: the sensor cannot observe it from where the vehicle can be.
@@ -282,6 +295,9 @@ ExplorationResult ExploreRun::summary(Status run_status, double energy_used_j, d
     x.outcome = std::string(toString(run_status));
   }
   x.return_reason = std::string(exploration::toString(explorer_.mission().returnReason()));
+  if (time_up_ && x.return_reason == "commanded") {
+    x.return_reason = "time limit";
+  }
   x.returned = o == MissionOutcome::Returned;
   x.capacity_j = setup_.battery.capacity_j * setup_.battery.initial_fraction;
   x.energy_left_j = std::max(0.0, x.capacity_j - energy_used_j);

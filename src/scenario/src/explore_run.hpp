@@ -92,6 +92,9 @@ class ExploreRun {
   double goal_since_{0.0};
   std::optional<double> near_since_;  // within 4 m of it since
   std::size_t abandoned_{0};
+  std::optional<Vec3> last_position_;  // for the realised speed (time limit)
+  double travelled_m_{0.0};
+  bool time_up_{false};  // commanded home by the time limit
 };
 
 }  // namespace burrow::scenario::detail

@@ -177,6 +177,9 @@ void ExploreSetup::validate() const {
   };
   positive("waypoint_lookahead_m", waypoint_lookahead_m);
   positive("mission_lookahead_m", mission_lookahead_m);
+  if (time_limit_s) {
+    positive("time_limit_s", *time_limit_s);
+  }
   positive("stuck_s", stuck_s);
   positive("goal_timeout_s", goal_timeout_s);
   positive("volume_sample_s", volume_sample_s);

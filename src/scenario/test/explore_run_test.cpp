@@ -82,6 +82,19 @@ TEST(ExploreRun, BatteryTooSmallEndsAtTheBase) {
   EXPECT_LT(r.distance_m, 0.5);
 }
 
+// A mission time limit below what the network needs: the run is commanded home in time, and says
+// why (issue 19: a run the timeout would end out in the network comes home instead).
+TEST(ExploreRun, ATimeLimitBringsTheVehicleHomeInTime) {
+  ScenarioEnvironment e = network(2, ExploreStrategy::FrontierScore);
+  e.explore->time_limit_s = 45.0;
+  const RunResult r = runGround(e);
+  ASSERT_TRUE(r.exploration.has_value());
+  EXPECT_EQ(r.exploration->outcome, "returned") << r.reason;
+  EXPECT_EQ(r.exploration->return_reason, "time limit") << r.reason;
+  EXPECT_LT(r.sim_time_s, 60.0);
+  EXPECT_NE(r.status, Status::Collided);
+}
+
 TEST(ExploreRun, BadSetupIsAConfigError) {
   ScenarioEnvironment e = network(1, ExploreStrategy::NearestFrontier);
   e.explore->waypoint_lookahead_m = 0.0;
@@ -89,6 +102,10 @@ TEST(ExploreRun, BadSetupIsAConfigError) {
   s.environments = {e};
   EXPECT_THROW((void)prepareRuns(s), ConfigError);
   e.explore->waypoint_lookahead_m = 3.0;
+  e.explore->time_limit_s = -1.0;
+  s.environments = {e};
+  EXPECT_THROW((void)prepareRuns(s), ConfigError);
+  e.explore->time_limit_s.reset();
   e.explore->base = Vec3(0.0, std::numeric_limits<double>::quiet_NaN(), 0.0);
   s.environments = {e};
   EXPECT_THROW((void)prepareRuns(s), ConfigError);

@@ -184,6 +184,11 @@ struct ExploreSetup {
   /// frontier (or home) [m], > 0; inside the mission's A* grid (16 m around the vehicle), so the
   /// mission follows the map's way instead of heading for a far goal as the crow flies.
   double mission_lookahead_m{6.0};
+  /// The mission's time [s] (> 0; empty: none): the run is commanded home (MissionCommand::
+  /// ReturnHome) once time + 1.5 x the time home + 20 s reaches it; the time home is the
+  /// exploration map's way home at the speed realised so far (at least 0.3 m/s). Below the run's
+  /// timeout, it makes a run that cannot see the whole network in time come home.
+  std::optional<double> time_limit_s;
   /// Scans go into the exploration map at most this often [s], >= 0 (0: every scan).
   double insert_period_s{0.2};
   /// The planner (or the hybrid mission) reporting stuck this long tells the explorer `stuck`,
