@@ -103,9 +103,37 @@ Vec3 ExploreRun::carrot(const std::vector<Vec3>& path, const Vec3& position, dou
   return path.back();
 }
 
-std::vector<Vec3> ExploreRun::fieldPath(const exploration::CostField& field,
-                                        const Vec3& from) const {
+Vec3 ExploreRun::missionCarrot(const std::vector<Vec3>& path, const std::vector<char>& air,
+                               const Vec3& position, double lookahead_m, const Vec3& fallback) {
+  if (path.empty() || air.size() != path.size()) {
+    return fallback;
+  }
+  std::size_t k = 0;
+  double best = (path[0] - position).squaredNorm();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double d = (path[i] - position).squaredNorm();
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  double left = lookahead_m;
+  while (k + 1 < path.size() && left > 0.0) {
+    left -= (path[k + 1] - path[k]).norm();
+    ++k;
+  }
+  constexpr double kWindowM = 7.0;
+  while (k + 1 < path.size() && air[k] != 0 &&
+         (path[k + 1] - position).head<2>().norm() <= kWindowM) {
+    ++k;
+  }
+  return path[k];
+}
+
+std::vector<Vec3> ExploreRun::fieldPath(const exploration::CostField& field, const Vec3& from,
+                                        std::vector<char>& air) const {
   std::vector<Vec3> out;
+  air.clear();
   const VoxelGrid3& grid = explorer_.map().grid();
   const auto cell = grid.find(from);
   if (!cell) {
@@ -113,10 +141,17 @@ std::vector<Vec3> ExploreRun::fieldPath(const exploration::CostField& field,
   }
   for (const auto c : field.pathToSource(grid.linear(*cell))) {
     Vec3 p = grid.center(grid.unlinear(c));
-    if (mode_ == RunMode::Aerial && explorer_.map().frontiers().nodeClass(c) != NodeClass::Air) {
+    const bool rolling_layer = explorer_.map().frontiers().nodeClass(c) != NodeClass::Air;
+    if (mode_ == RunMode::Aerial && rolling_layer) {
       p.z() += 0.8;  // fly above the rolling layer
+    } else if (mode_ == RunMode::Hybrid && rolling_layer) {
+      // The centre of a 0.4 m rolling-layer cell lies up to 0.6 m above the floor: an air node
+      // on the mission's finer grid (a take-off for every goal). Below the cell's bottom, the
+      // mission moves it up its column to the first traversable node: the rolling one.
+      p.z() -= 0.75 * grid.resolution();
     }
     out.push_back(p);
+    air.push_back(rolling_layer ? 0 : 1);
   }
   return out;
 }
@@ -196,12 +231,14 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
     path_.clear();
     const auto& r = explorer_.lastReplan();
     if (r.best) {
-      path_ = fieldPath(explorer_.planner().vehicleField(), r.frontiers[*r.best].cluster.goal_odom);
+      path_ = fieldPath(explorer_.planner().vehicleField(), r.frontiers[*r.best].cluster.goal_odom,
+                        path_air_);
       std::reverse(path_.begin(), path_.end());  // vehicle first
+      std::reverse(path_air_.begin(), path_air_.end());
     }
     home_path_.clear();
     if (r.home_known && explorer_.map().trusted()) {
-      home_path_ = fieldPath(explorer_.planner().homeField(), s.position);  // vehicle first
+      home_path_ = fieldPath(explorer_.planner().homeField(), s.position, home_air_);
     }
   }
   // The hybrid mission plans on its own local grid (16 m around the vehicle) towards the goal it
@@ -218,7 +255,8 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
                                                  last_out_.goal_odom.value_or(s.position)));
       cmd.follow_walls = walls;
       if (last_out_.goal_odom && !walls) {
-        cmd.mission_goal_odom = carrot(path_, s.position, mission_ahead, *last_out_.goal_odom);
+        cmd.mission_goal_odom =
+            missionCarrot(path_, path_air_, s.position, mission_ahead, *last_out_.goal_odom);
       }
       break;
     case MissionState::PushFrontier: {
@@ -249,7 +287,8 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
         const auto t = explorer_.trail().homeWaypoint(s.position, mission_ahead);
         cmd.mission_goal_odom = t ? t->position_odom : base_;
       } else {
-        cmd.mission_goal_odom = carrot(home_path_, s.position, mission_ahead, base_);
+        cmd.mission_goal_odom =
+            missionCarrot(home_path_, home_air_, s.position, mission_ahead, base_);
       }
       break;
     }

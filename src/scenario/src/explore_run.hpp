@@ -67,9 +67,17 @@ class ExploreRun {
   /// `fallback` when the path is empty).
   [[nodiscard]] static Vec3 carrot(const std::vector<Vec3>& path, const Vec3& position,
                                    double lookahead_m, const Vec3& fallback);
-  /// The exploration map's path (cell centres) from the vehicle's cell to the source of `field`.
-  [[nodiscard]] std::vector<Vec3> fieldPath(const exploration::CostField& field,
-                                            const Vec3& from) const;
+  /// The exploration map's path (cell centres) from the cell of `from` to the source of `field`;
+  /// `air` gets 1 per point of an air node.
+  [[nodiscard]] std::vector<Vec3> fieldPath(const exploration::CostField& field, const Vec3& from,
+                                            std::vector<char>& air) const;
+  /// The hybrid mission's goal on `path`: the carrot `lookahead_m` along it; an air node (the
+  /// middle of a shaft, where the mission would hover at the passage's middle height) moves on
+  /// along the path to the next rolling node or the path's end while it stays within 7 m
+  /// horizontally of the vehicle (inside the mission's 16 m grid).
+  [[nodiscard]] static Vec3 missionCarrot(const std::vector<Vec3>& path,
+                                          const std::vector<char>& air, const Vec3& position,
+                                          double lookahead_m, const Vec3& fallback);
 
   ExploreSetup setup_;
   RunMode mode_;
@@ -77,6 +85,8 @@ class ExploreRun {
   exploration::Explorer explorer_;
   std::size_t seen_replans_{0};
   std::vector<Vec3> path_;  // vehicle -> frontier goal on the exploration map (odometry frame)
+  std::vector<char> path_air_;
+  std::vector<char> home_air_;
   std::vector<Vec3> home_path_;        // vehicle -> base on the exploration map (odometry frame)
   std::vector<Vec3> centreline_odom_;  // samples the mode can reach
   std::vector<double> centreline_w_;   // metres each sample stands for
