@@ -14,7 +14,7 @@ sim:
   dt_s: 0.01
 defaults:
   modes: [ground, aerial, hybrid]
-  timeout_s: 450
+  timeout_s: 600
   stuck_time_s: 30
   vehicle:
     body: {radius_m: 0.25}

@@ -6,7 +6,8 @@
 Columns: runs, collisions, returned to base, centre line seen (mean share of the reachable centre
 line), explored volume rate (known m^3 per simulated minute, over the run), explored length per kJ
 (reachable centre line seen [m] per kJ spent), outcomes, why the runs went home. --runs adds one
-line per run (environment, mode, outcome, return reason, seen share, energy left)."""
+line per run (environment, mode, outcome, return reason, seen share, energy left). A run (name,
+mode) found again in a later file replaces the earlier one (a re-run)."""
 import collections
 import json
 import sys
@@ -15,7 +16,8 @@ import sys
 def main(args):
     per_run = "--runs" in args
     paths = [a for a in args if a != "--runs"]
-    rows = collections.defaultdict(list)
+    # A run (name, mode) in a later file replaces the same run of an earlier one (a re-run).
+    runs_by_id = {}
     for p in paths:
         with open(p) as f:
             doc = json.load(f)
@@ -23,7 +25,10 @@ def main(args):
             x = r.get("exploration")
             if x is None:
                 continue
-            rows[(r["mode"], x["strategy"])].append((r, x))
+            runs_by_id[(r["name"], r["mode"])] = (r, x)
+    rows = collections.defaultdict(list)
+    for r, x in runs_by_id.values():
+        rows[(r["mode"], x["strategy"])].append((r, x))
     print("| mode | strategy | runs | collisions | returned | centre line seen | "
           "volume rate [m³/min] | seen length per kJ [m/kJ] | outcomes | went home for |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -51,7 +56,7 @@ def main(args):
         print("| run | mode | outcome | went home for | seen | energy left [kJ] | time [s] |")
         print("|---|---|---|---|---|---|---|")
         for key in sorted(rows):
-            for r, x in rows[key]:
+            for r, x in sorted(rows[key], key=lambda rx: rx[0]["name"]):
                 print(f"| {r['name']} | {r['mode']} | {x['outcome']} | "
                       f"{x.get('return_reason', '?')} | {100.0 * x['seen_share']:.0f} % | "
                       f"{x['energy_left_j'] / 1000.0:.1f} | {r['sim_time_s']:.0f} |")
