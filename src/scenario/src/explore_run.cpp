@@ -367,6 +367,10 @@ ExplorationResult ExploreRun::summary(Status run_status, double energy_used_j, d
     std::string d = "last replan: " + std::string(exploration::toString(r.status)) + ", " +
                     std::to_string(r.frontiers.size()) + " clusters, " +
                     std::to_string(r.frontier_cells) + " frontier cells";
+    const auto excluded =
+        explorer_.views().excludedSlots(explorer_.map().grid(), explorer_.map().frontiers());
+    d += " (" + std::to_string(std::count(excluded.begin(), excluded.end(), std::uint8_t{1})) +
+         " in view and unresolved, left out)";
     if (r.best) {
       const auto& f = r.frontiers[*r.best];
       d += ", goal (" + std::to_string(f.cluster.goal_odom.x()) + ", " +
