@@ -3,11 +3,10 @@
 # tunnel with bends, T/X junctions, dead ends, shafts, ramps, rubble, low ceilings), each explored
 # by three strategies (frontier_score: burrow::exploration's scoring; nearest_frontier: Yamauchi's
 # closest frontier; wall_following: the local planner's wall following) in ground, aerial and
-# hybrid mode, from the start chamber (the base) with a 100 kJ battery. A run is successful when it
-# comes back to the base. The reported subset (networks 1-2; --filter is a substring) and table:
-#   for n in 01 02; do build/bin/burrow sim scenarios/explore.yaml --out /tmp/explore_$n \
-#     --jobs 2 --filter net$n --no-replay; done
-#   python3 src/scenario/tools/explore_table.py /tmp/explore_0[12]/results.json
+# hybrid mode, from the start chamber (the base) with a 100 kJ battery and a 420 s mission time
+# limit (timeout 600 s). A run is successful when it comes back to the base. What was run and the
+# commands (per network: --filter netNN, or netNN_frontier_score; the table tool):
+# docs/evaluation.md "Exploration (issue 19)".
 name: explore
 seed: 1
 sim:
