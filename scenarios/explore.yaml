@@ -6,7 +6,8 @@
 # hybrid mode, from the start chamber (the base) with a 100 kJ battery and a 420 s mission time
 # limit (timeout 600 s). A run is successful when it comes back to the base. What was run and the
 # commands (per network: --filter netNN, or netNN_frontier_score; the table tool):
-# docs/evaluation.md "Exploration (issue 19)".
+# docs/evaluation.md "Exploration (issue 19)". All 180 runs at 600 s exceed the 24 h of simulated
+# time one invocation may take: run it per network (--filter netNN).
 name: explore
 seed: 1
 sim:
