@@ -79,27 +79,81 @@ ExploreRun::ExploreRun(const ExploreSetup& setup, RunMode mode, const Vec3& base
   }
 }
 
-Vec3 ExploreRun::carrot(const Vec3& position) const {
-  if (path_.empty()) {
-    return last_out_.goal_odom.value_or(position);
+Vec3 ExploreRun::carrot(const std::vector<Vec3>& path, const Vec3& position, double lookahead_m,
+                        const Vec3& fallback) {
+  if (path.empty()) {
+    return fallback;
   }
   std::size_t nearest = 0;
-  double best = (path_[0] - position).squaredNorm();
-  for (std::size_t i = 1; i < path_.size(); ++i) {
-    const double d = (path_[i] - position).squaredNorm();
+  double best = (path[0] - position).squaredNorm();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double d = (path[i] - position).squaredNorm();
     if (d < best) {
       best = d;
       nearest = i;
     }
   }
-  double left = setup_.waypoint_lookahead_m;
-  for (std::size_t i = nearest + 1; i < path_.size(); ++i) {
-    left -= (path_[i] - path_[i - 1]).norm();
+  double left = lookahead_m;
+  for (std::size_t i = nearest + 1; i < path.size(); ++i) {
+    left -= (path[i] - path[i - 1]).norm();
     if (left <= 0.0) {
-      return path_[i];
+      return path[i];
     }
   }
-  return path_.back();
+  return path.back();
+}
+
+Vec3 ExploreRun::missionCarrot(const std::vector<Vec3>& path, const std::vector<char>& air,
+                               const Vec3& position, double lookahead_m, const Vec3& fallback) {
+  if (path.empty() || air.size() != path.size()) {
+    return fallback;
+  }
+  std::size_t k = 0;
+  double best = (path[0] - position).squaredNorm();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double d = (path[i] - position).squaredNorm();
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  double left = lookahead_m;
+  while (k + 1 < path.size() && left > 0.0) {
+    left -= (path[k + 1] - path[k]).norm();
+    ++k;
+  }
+  constexpr double kWindowM = 7.0;
+  while (k + 1 < path.size() && air[k] != 0 &&
+         (path[k + 1] - position).head<2>().norm() <= kWindowM) {
+    ++k;
+  }
+  return path[k];
+}
+
+std::vector<Vec3> ExploreRun::fieldPath(const exploration::CostField& field, const Vec3& from,
+                                        std::vector<char>& air) const {
+  std::vector<Vec3> out;
+  air.clear();
+  const VoxelGrid3& grid = explorer_.map().grid();
+  const auto cell = grid.find(from);
+  if (!cell) {
+    return out;
+  }
+  for (const auto c : field.pathToSource(grid.linear(*cell))) {
+    Vec3 p = grid.center(grid.unlinear(c));
+    const bool rolling_layer = explorer_.map().frontiers().nodeClass(c) != NodeClass::Air;
+    if (mode_ == RunMode::Aerial && rolling_layer) {
+      p.z() += 0.8;  // fly above the rolling layer
+    } else if (mode_ == RunMode::Hybrid && rolling_layer) {
+      // The centre of a 0.4 m rolling-layer cell lies up to 0.6 m above the floor: an air node
+      // on the mission's finer grid (a take-off for every goal). Below the cell's bottom, the
+      // mission moves it up its column to the first traversable node: the rolling one.
+      p.z() -= 0.75 * grid.resolution();
+    }
+    out.push_back(p);
+    air.push_back(rolling_layer ? 0 : 1);
+  }
+  return out;
 }
 
 ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
@@ -117,7 +171,7 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
     for (const auto& p : in.cloud.points) {
       points_.push_back(R * p.xyz() + o);
     }
-    explorer_.insertScan(points_, T_odom_sensor.translation());
+    explorer_.insertScan(points_, T_odom_sensor);
     last_insert_ = in.t;
   }
   exploration::ExplorerInput e;
@@ -129,6 +183,19 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
   e.localisation_ok = !in.localisation_lost;
   e.stuck = in.stuck;
   e.landed = last_out_.state == MissionState::Land && in.speed_mps < 0.05;
+  if (last_position_) {
+    travelled_m_ += (s.position - *last_position_).norm();
+  }
+  last_position_ = s.position;
+  if (setup_.time_limit_s && !time_up_) {
+    const auto& r = explorer_.lastReplan();
+    const double speed = std::max(0.3, in.t > 0.0 ? travelled_m_ / in.t : 0.0);
+    const double home_s = r.home_known ? (r.home_ground_m + r.home_air_m) / speed : 0.0;
+    time_up_ = in.t + 1.5 * home_s + 20.0 >= *setup_.time_limit_s;
+  }
+  if (time_up_) {
+    e.command = exploration::MissionCommand::ReturnHome;
+  }
   last_out_ = explorer_.step(e);
   // A goal the vehicle stays near without the frontier going away (or never reaches) is
   // abandoned: the sensor cannot observe it from where the vehicle can be.
@@ -163,30 +230,33 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
     seen_replans_ = explorer_.replanCount();
     path_.clear();
     const auto& r = explorer_.lastReplan();
-    const VoxelGrid3& grid = explorer_.map().grid();
     if (r.best) {
-      const auto cell = grid.find(r.frontiers[*r.best].cluster.goal_odom);
-      if (cell) {
-        const auto cells = explorer_.planner().vehicleField().pathToSource(grid.linear(*cell));
-        for (auto it = cells.rbegin(); it != cells.rend(); ++it) {
-          Vec3 p = grid.center(grid.unlinear(*it));
-          if (mode_ == RunMode::Aerial &&
-              explorer_.map().frontiers().nodeClass(*it) != NodeClass::Air) {
-            p.z() += 0.8;  // fly above the rolling layer
-          }
-          path_.push_back(p);
-        }
-      }
+      path_ = fieldPath(explorer_.planner().vehicleField(), r.frontiers[*r.best].cluster.goal_odom,
+                        path_air_);
+      std::reverse(path_.begin(), path_.end());  // vehicle first
+      std::reverse(path_air_.begin(), path_air_.end());
+    }
+    home_path_.clear();
+    if (r.home_known && explorer_.map().trusted()) {
+      home_path_ = fieldPath(explorer_.planner().homeField(), s.position, home_air_);
     }
   }
+  // The hybrid mission plans on its own local grid (16 m around the vehicle) towards the goal it
+  // is given: a far goal handed as it is (a frontier or the base behind bends, loops and shafts)
+  // is clamped into that grid as the crow flies. It gets a point along the exploration map's way.
+  const double mission_ahead = setup_.mission_lookahead_m;
   const bool walls = setup_.strategy == ExploreStrategy::WallFollowing;
   cmd.mode = last_out_.mode;
   switch (last_out_.state) {
     case MissionState::TransitionToFrontier:
       cmd.hold = false;
-      cmd.goal = walls ? Goal::wallFollowing() : Goal::inOdometry(carrot(s.position));
-      if (last_out_.goal_odom) {
-        cmd.mission_goal_odom = *last_out_.goal_odom;
+      cmd.goal = walls ? Goal::wallFollowing()
+                       : Goal::inOdometry(carrot(path_, s.position, setup_.waypoint_lookahead_m,
+                                                 last_out_.goal_odom.value_or(s.position)));
+      cmd.follow_walls = walls;
+      if (last_out_.goal_odom && !walls) {
+        cmd.mission_goal_odom =
+            missionCarrot(path_, path_air_, s.position, mission_ahead, *last_out_.goal_odom);
       }
       break;
     case MissionState::PushFrontier: {
@@ -196,7 +266,10 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
         ahead.z() = s.position.z();
       }
       cmd.goal = walls ? Goal::wallFollowing() : Goal::inOdometry(ahead);
-      cmd.mission_goal_odom = ahead;
+      cmd.follow_walls = walls;
+      if (!walls) {
+        cmd.mission_goal_odom = ahead;
+      }
       break;
     }
     case MissionState::ReturnToBase: {
@@ -210,7 +283,13 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
         }
       }
       cmd.goal = Goal::inOdometry(wp);
-      cmd.mission_goal_odom = base_;
+      if (walls || home_path_.empty()) {
+        const auto t = explorer_.trail().homeWaypoint(s.position, mission_ahead);
+        cmd.mission_goal_odom = t ? t->position_odom : base_;
+      } else {
+        cmd.mission_goal_odom =
+            missionCarrot(home_path_, home_air_, s.position, mission_ahead, base_);
+      }
       break;
     }
     default:
@@ -255,6 +334,9 @@ ExplorationResult ExploreRun::summary(Status run_status, double energy_used_j, d
     x.outcome = std::string(toString(run_status));
   }
   x.return_reason = std::string(exploration::toString(explorer_.mission().returnReason()));
+  if (time_up_ && x.return_reason == "commanded") {
+    x.return_reason = "time limit";
+  }
   x.returned = o == MissionOutcome::Returned;
   x.capacity_j = setup_.battery.capacity_j * setup_.battery.initial_fraction;
   x.energy_left_j = std::max(0.0, x.capacity_j - energy_used_j);
@@ -285,6 +367,10 @@ ExplorationResult ExploreRun::summary(Status run_status, double energy_used_j, d
     std::string d = "last replan: " + std::string(exploration::toString(r.status)) + ", " +
                     std::to_string(r.frontiers.size()) + " clusters, " +
                     std::to_string(r.frontier_cells) + " frontier cells";
+    const auto excluded =
+        explorer_.views().excludedSlots(explorer_.map().grid(), explorer_.map().frontiers());
+    d += " (" + std::to_string(std::count(excluded.begin(), excluded.end(), std::uint8_t{1})) +
+         " in view and unresolved, left out)";
     if (r.best) {
       const auto& f = r.frontiers[*r.best];
       d += ", goal (" + std::to_string(f.cluster.goal_odom.x()) + ", " +

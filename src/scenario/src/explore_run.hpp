@@ -37,6 +37,8 @@ struct ExploreCommand {
   MobilityMode mode{MobilityMode::Ground};  ///< the explorer's mode for the goal
   /// Hybrid runs: a new goal for the hybrid mission (odometry frame), set when it moved > 1 m.
   std::optional<Vec3> mission_goal_odom;
+  /// Hybrid runs: the hybrid mission follows walls without a goal (wall_following, exploring).
+  bool follow_walls{false};
 };
 
 /// Drives the explorer for one run. Not thread safe.
@@ -61,7 +63,21 @@ class ExploreRun {
   [[nodiscard]] const exploration::Explorer& explorer() const { return explorer_; }
 
  private:
-  [[nodiscard]] Vec3 carrot(const Vec3& position) const;
+  /// The point `lookahead_m` along `path` from its point nearest `position` (the path's end, or
+  /// `fallback` when the path is empty).
+  [[nodiscard]] static Vec3 carrot(const std::vector<Vec3>& path, const Vec3& position,
+                                   double lookahead_m, const Vec3& fallback);
+  /// The exploration map's path (cell centres) from the cell of `from` to the source of `field`;
+  /// `air` gets 1 per point of an air node.
+  [[nodiscard]] std::vector<Vec3> fieldPath(const exploration::CostField& field, const Vec3& from,
+                                            std::vector<char>& air) const;
+  /// The hybrid mission's goal on `path`: the carrot `lookahead_m` along it; an air node (the
+  /// middle of a shaft, where the mission would hover at the passage's middle height) moves on
+  /// along the path to the next rolling node or the path's end while it stays within 7 m
+  /// horizontally of the vehicle (inside the mission's 16 m grid).
+  [[nodiscard]] static Vec3 missionCarrot(const std::vector<Vec3>& path,
+                                          const std::vector<char>& air, const Vec3& position,
+                                          double lookahead_m, const Vec3& fallback);
 
   ExploreSetup setup_;
   RunMode mode_;
@@ -69,6 +85,9 @@ class ExploreRun {
   exploration::Explorer explorer_;
   std::size_t seen_replans_{0};
   std::vector<Vec3> path_;  // vehicle -> frontier goal on the exploration map (odometry frame)
+  std::vector<char> path_air_;
+  std::vector<char> home_air_;
+  std::vector<Vec3> home_path_;        // vehicle -> base on the exploration map (odometry frame)
   std::vector<Vec3> centreline_odom_;  // samples the mode can reach
   std::vector<double> centreline_w_;   // metres each sample stands for
   double centreline_m_{0.0};
@@ -83,6 +102,9 @@ class ExploreRun {
   double goal_since_{0.0};
   std::optional<double> near_since_;  // within 4 m of it since
   std::size_t abandoned_{0};
+  std::optional<Vec3> last_position_;  // for the realised speed (time limit)
+  double travelled_m_{0.0};
+  bool time_up_{false};  // commanded home by the time limit
 };
 
 }  // namespace burrow::scenario::detail
