@@ -26,6 +26,7 @@
 #include "burrow/core/error.hpp"
 #include "burrow/core/state_history.hpp"
 #include "burrow/exploration/explorer.hpp"
+#include "burrow/exploration/goal_watchdog.hpp"
 #include "burrow_ros/conversions.hpp"
 #include "burrow_ros/parameters.hpp"
 
@@ -62,6 +63,7 @@ class MissionNode {
     if (!(goal_change_m_ >= 0.0)) bad("goal_change_m", ">= 0", goal_change_m_);
     if (!(push_lookahead_m_ > 0.0)) bad("push_lookahead_m", "> 0", push_lookahead_m_);
     if (!(landed_speed_mps_ > 0.0)) bad("landed_speed_mps", "> 0", landed_speed_mps_);
+    watchdog_.emplace(burrow::exploration::GoalWatchdogParams{.near_timeout_s = goal_timeout_s_});
     if (pnh.hasParam("base")) {
       base_ = burrow_ros::readVec3(pnh, "base", burrow::Vec3::Zero());
     }
@@ -240,7 +242,11 @@ class MissionNode {
     in.stuck = late(planner_stuck_since_) || late(mission_stuck_since_);
     in.landed = last_.state == MissionState::Land && s.velocity.norm() < landed_speed_mps_;
     last_ = explorer_->step(in);
-    abandonUnobservableGoal(s.position, now);
+    // A goal the sensor cannot make known from where the vehicle can be is given up.
+    if (const auto g = watchdog_->update(*explorer_, last_.state, s.position, now)) {
+      ROS_INFO("mission_node: frontier goal (%.1f, %.1f, %.1f) abandoned (not observable)", g->x(),
+               g->y(), g->z());
+    }
 
     if (const auto goal = missionGoal(s)) {
       if (!sent_goal_ || (*sent_goal_ - *goal).norm() > goal_change_m_ ||
@@ -295,34 +301,6 @@ class MissionNode {
     return std::nullopt;
   }
 
-  /// A frontier goal the vehicle stays near (4 m) for ~goal_timeout_s without the frontier going
-  /// away, or pursues for 6 x that, is abandoned: the sensor cannot observe it from where the
-  /// vehicle can be (the simulator's exploration runs do the same).
-  void abandonUnobservableGoal(const burrow::Vec3& position, double now) {
-    const bool exploring = last_.state == MissionState::TransitionToFrontier ||
-                           last_.state == MissionState::PushFrontier;
-    const auto& rp = explorer_->lastReplan();
-    if (!exploring || !rp.best) {
-      return;
-    }
-    const burrow::Vec3 g = rp.frontiers[*rp.best].cluster.goal_odom;
-    if (!pursued_ || (*pursued_ - g).norm() > 1.0) {
-      pursued_ = g;
-      pursued_since_ = now;
-      near_since_.reset();
-    }
-    if ((position - g).norm() <= 4.0 && !near_since_) {
-      near_since_ = now;
-    }
-    if ((near_since_ && now - *near_since_ >= goal_timeout_s_) ||
-        now - pursued_since_ >= 6.0 * goal_timeout_s_) {
-      ROS_INFO("mission_node: frontier goal (%.1f, %.1f, %.1f) abandoned (not observable)", g.x(),
-               g.y(), g.z());
-      explorer_->abandonGoal(g, 1.5);
-      pursued_.reset();
-    }
-  }
-
   void publishBehaviour(MissionState state) {
     behaviour_ = state;
     std_msgs::String m;
@@ -349,9 +327,7 @@ class MissionNode {
   std::optional<burrow::Vec3> sent_goal_;
   MissionState sent_state_{MissionState::Start};
   std::optional<burrow::Vec3> stop_at_;
-  std::optional<burrow::Vec3> pursued_;
-  double pursued_since_{0.0};
-  std::optional<double> near_since_;
+  std::optional<burrow::exploration::GoalWatchdog> watchdog_;  ///< after ~goal_timeout_s is read
   std::size_t markers_replan_{0};
   double rate_hz_{2.0};
   double insert_period_s_{0.2};

@@ -3,6 +3,7 @@ find_package(octomap REQUIRED)
 burrow_add_module(exploration
   SOURCES src/frontiers.cpp src/frontier_planner.cpp src/exploration_map.cpp src/battery.cpp
           src/mission_state_machine.cpp src/explorer.cpp src/frontier_views.cpp
+          src/goal_watchdog.cpp
   PUBLIC_DEPS burrow::core burrow::mapping burrow::vehicle
   PRIVATE_DEPS octomap octomath)
 # OctoMap's inline iterators trip -Wnull-dereference at -O2.
@@ -16,3 +17,4 @@ burrow_add_test(mission_state_machine_test SOURCES test/mission_state_machine_te
                 LIBS burrow::exploration)
 burrow_add_test(exploration_map_test SOURCES test/exploration_map_test.cpp LIBS burrow::exploration)
 burrow_add_test(explorer_test SOURCES test/explorer_test.cpp LIBS burrow::exploration)
+burrow_add_test(goal_watchdog_test SOURCES test/goal_watchdog_test.cpp LIBS burrow::exploration)

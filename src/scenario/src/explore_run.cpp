@@ -56,6 +56,7 @@ ExploreRun::ExploreRun(const ExploreSetup& setup, RunMode mode, const Vec3& base
       mode_(mode),
       base_(base_odom),
       explorer_(base_odom, explorerParams(setup, mode, energy)),
+      watchdog_(exploration::GoalWatchdogParams{.near_timeout_s = setup.goal_timeout_s}),
       sample_m_(setup.centreline_sample_m) {
   setup_.validate();
   if (network) {
@@ -198,28 +199,10 @@ ExploreCommand ExploreRun::cycle(const ExploreCycleInput& in) {
   }
   last_out_ = explorer_.step(e);
   // A goal the vehicle stays near without the frontier going away (or never reaches) is
-  // abandoned: the sensor cannot observe it from where the vehicle can be.
-  const bool exploring = last_out_.state == MissionState::TransitionToFrontier ||
-                         last_out_.state == MissionState::PushFrontier;
-  const auto& rp = explorer_.lastReplan();
-  // (Not for wall following: it never pursues the goals.)
-  if (exploring && rp.best && setup_.strategy != ExploreStrategy::WallFollowing) {
-    const Vec3 g = rp.frontiers[*rp.best].cluster.goal_odom;
-    if (!goal_ || (*goal_ - g).norm() > 1.0) {
-      goal_ = g;
-      goal_since_ = in.t;
-      near_since_.reset();
-    }
-    const bool near = (s.position - g).norm() <= 4.0;
-    if (near && !near_since_) {
-      near_since_ = in.t;
-    }
-    if ((near_since_ && in.t - *near_since_ >= setup_.goal_timeout_s) ||
-        in.t - goal_since_ >= 6.0 * setup_.goal_timeout_s) {
-      explorer_.abandonGoal(g, 1.5);
-      ++abandoned_;
-      goal_.reset();
-    }
+  // abandoned: the sensor cannot observe it from where the vehicle can be. (Not for wall
+  // following: it never pursues the goals.)
+  if (setup_.strategy != ExploreStrategy::WallFollowing) {
+    (void)watchdog_.update(explorer_, last_out_.state, s.position, in.t);
   }
   if (in.t >= next_volume_t_) {
     volume_.emplace_back(in.t, explorer_.map().knownVolumeM3());
@@ -343,7 +326,7 @@ ExplorationResult ExploreRun::summary(Status run_status, double energy_used_j, d
   x.known_volume_m3 = explorer_.map().knownVolumeM3();
   x.centreline_m = centreline_m_;
   x.transitions = explorer_.mission().transitions().size();
-  x.abandoned_goals = abandoned_;
+  x.abandoned_goals = watchdog_.abandoned();
   for (const auto& tr : explorer_.mission().transitions()) {
     if (x.transition_log.size() >= 50) {
       break;

@@ -13,6 +13,7 @@
 #include "burrow/core/point_cloud.hpp"
 #include "burrow/core/state.hpp"
 #include "burrow/exploration/explorer.hpp"
+#include "burrow/exploration/goal_watchdog.hpp"
 #include "burrow/scenario/runner.hpp"
 
 namespace burrow::scenario::detail {
@@ -83,6 +84,7 @@ class ExploreRun {
   RunMode mode_;
   Vec3 base_;
   exploration::Explorer explorer_;
+  exploration::GoalWatchdog watchdog_;  // gives up goals the vehicle cannot make known
   std::size_t seen_replans_{0};
   std::vector<Vec3> path_;  // vehicle -> frontier goal on the exploration map (odometry frame)
   std::vector<char> path_air_;
@@ -98,10 +100,6 @@ class ExploreRun {
   std::optional<Vec3> mission_goal_;
   std::vector<Vec3f> points_;
   exploration::MissionOutput last_out_;
-  std::optional<Vec3> goal_;  // the frontier goal being pursued, and since when
-  double goal_since_{0.0};
-  std::optional<double> near_since_;  // within 4 m of it since
-  std::size_t abandoned_{0};
   std::optional<Vec3> last_position_;  // for the realised speed (time limit)
   double travelled_m_{0.0};
   bool time_up_{false};  // commanded home by the time limit

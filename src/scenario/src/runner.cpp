@@ -512,10 +512,11 @@ struct EnvironmentRun::Impl {
   /// Rolling, the body rests on its two wheels (discs in the body's x-z plane at
   /// +-wheel_offset_y_m), not on the point under its centre: each wheel's axle height is the
   /// highest of ground + the disc's height over it along the wheel, and the body sits at the
-  /// mean of the two, its collision volume rolled with the axle (axle_cross_slope, rollFans). A trough narrower than a wheel, or the foot of a wall under one
-  /// wheel, is bridged as the wheels do. Returns the ground z that puts the body origin a wheel
-  /// radius above it. Probes that find no ground within reach of `centre_ground` (inside rock,
-  /// past a drop) are skipped; a wheel with none keeps the centre's ground.
+  /// mean of the two, its collision volume rolled with the axle (axle_cross_slope, rollFans). A
+  /// trough narrower than a wheel, or the foot of a wall under one wheel, is bridged as the wheels
+  /// do. Returns the ground z that puts the body origin a wheel radius above it. Probes that find
+  /// no ground within reach of `centre_ground` (inside rock, past a drop) are skipped; a wheel with
+  /// none keeps the centre's ground.
   double wheelContactGround(const Vec3& origin, double centre_ground) {
     const double R = spec.vehicle.kinematics.wheel_radius_m;
     const double y = spec.vehicle.body.wheel_offset_y_m;
@@ -640,7 +641,8 @@ struct EnvironmentRun::Impl {
     const Vec3 left(-std::sin(yaw), std::cos(yaw), 0.0);
     for (std::size_t i = 0; i < fan_dirs.size(); ++i) {
       const Vec3 d = fan_dirs[i].cast<double>();
-      rolled_fan_dirs[i] = (d + Vec3(0.0, 0.0, d.dot(left) * axle_cross_slope)).normalized().cast<float>();
+      rolled_fan_dirs[i] =
+          (d + Vec3(0.0, 0.0, d.dot(left) * axle_cross_slope)).normalized().cast<float>();
     }
   }
 
