@@ -18,20 +18,6 @@ std::uint64_t derive(std::uint64_t seed, std::uint64_t stream) {
   return x ^ (x >> 31U);
 }
 
-EkfParams matchedFilter(const EvaluationConfig& c) {
-  EkfParams p = c.ekf;
-  p.gyro_noise_density_rad_s_sqrt_hz = c.imu.gyro_noise_density_rad_s_sqrt_hz;
-  p.accel_noise_density_mps2_sqrt_hz = c.imu.accel_noise_density_mps2_sqrt_hz;
-  p.gyro_bias_random_walk_rad_s2_sqrt_hz = c.imu.gyro_bias_random_walk_rad_s2_sqrt_hz;
-  p.accel_bias_random_walk_mps3_sqrt_hz = c.imu.accel_bias_random_walk_mps3_sqrt_hz;
-  p.gravity_mps2 = c.imu.gravity_mps2;
-  p.initial_gyro_bias_std_rad_s = std::max(c.imu.gyro_bias_initial_std_rad_s, 1e-6);
-  p.initial_accel_bias_std_mps2 = std::max(c.imu.accel_bias_initial_std_mps2, 1e-6);
-  p.encoder_speed_std_mps = std::max(c.encoders.speed_noise_std_mps, 1e-4);
-  p.encoder_yaw_rate_std_rad_s = std::max(c.encoders.yaw_rate_noise_std_rad_s, 1e-4);
-  return p;
-}
-
 TrackSample sampleOf(const Vec3& p, const Vec3& v, bool lost, const sim::BodyMotion& truth) {
   return {(p - truth.position_w).norm(), (v - truth.velocity_w).norm(), lost};
 }
@@ -50,6 +36,24 @@ void finish(Track& t) {
 }
 
 }  // namespace
+
+EkfParams matchedToSensors(EkfParams filter, const sim::ImuNoiseParams& imu,
+                           const sim::EncoderNoiseParams& encoders,
+                           const SensorNoiseFloors& floors) {
+  filter.gyro_noise_density_rad_s_sqrt_hz = imu.gyro_noise_density_rad_s_sqrt_hz;
+  filter.accel_noise_density_mps2_sqrt_hz = imu.accel_noise_density_mps2_sqrt_hz;
+  filter.gyro_bias_random_walk_rad_s2_sqrt_hz = imu.gyro_bias_random_walk_rad_s2_sqrt_hz;
+  filter.accel_bias_random_walk_mps3_sqrt_hz = imu.accel_bias_random_walk_mps3_sqrt_hz;
+  filter.gravity_mps2 = imu.gravity_mps2;
+  filter.initial_gyro_bias_std_rad_s =
+      std::max(imu.gyro_bias_initial_std_rad_s, floors.gyro_bias_rad_s);
+  filter.initial_accel_bias_std_mps2 =
+      std::max(imu.accel_bias_initial_std_mps2, floors.accel_bias_mps2);
+  filter.encoder_speed_std_mps = std::max(encoders.speed_noise_std_mps, floors.encoder_speed_mps);
+  filter.encoder_yaw_rate_std_rad_s =
+      std::max(encoders.yaw_rate_noise_std_rad_s, floors.encoder_yaw_rate_rad_s);
+  return filter;
+}
 
 void EvaluationConfig::validate() const {
   trajectory.validate("EvaluationConfig.trajectory");
@@ -104,7 +108,7 @@ EvaluationResult evaluateEncoders(const EvaluationConfig& config) {
   sim::ImuSimulator imu(imu_params);
   sim::OdometrySimulator vio(vio_params);
   sim::EncoderSimulator encoders(encoder_params);
-  const EkfParams filter_params = matchedFilter(config);
+  const EkfParams filter_params = matchedToSensors(config.ekf, config.imu, config.encoders);
   ErrorStateEkf without(filter_params);
   ErrorStateEkf with(filter_params);
 

@@ -5,24 +5,19 @@
 
 #include "burrow/core/angles.hpp"
 #include "burrow/core/error.hpp"
+#include "burrow/estimation/evaluation.hpp"
 
 namespace burrow::scenario::detail {
 namespace {
 
 estimation::EkfParams filterParams(const EstimationSetup& setup,
                                    const sim::OdometryNoiseParams& vio) {
-  estimation::EkfParams p = setup.filter;
-  // The filter knows its sensors' noise.
-  p.gyro_noise_density_rad_s_sqrt_hz = setup.imu.gyro_noise_density_rad_s_sqrt_hz;
-  p.accel_noise_density_mps2_sqrt_hz = setup.imu.accel_noise_density_mps2_sqrt_hz;
-  p.gyro_bias_random_walk_rad_s2_sqrt_hz = setup.imu.gyro_bias_random_walk_rad_s2_sqrt_hz;
-  p.accel_bias_random_walk_mps3_sqrt_hz = setup.imu.accel_bias_random_walk_mps3_sqrt_hz;
-  p.gravity_mps2 = setup.imu.gravity_mps2;
-  p.initial_gyro_bias_std_rad_s = std::max(setup.imu.gyro_bias_initial_std_rad_s, 1e-4);
-  p.initial_accel_bias_std_mps2 = std::max(setup.imu.accel_bias_initial_std_mps2, 1e-3);
-  constexpr double kFloor = 1e-3;  // the filter needs positive measurement noise
-  p.encoder_speed_std_mps = std::max(setup.encoders.speed_noise_std_mps, kFloor);
-  p.encoder_yaw_rate_std_rad_s = std::max(setup.encoders.yaw_rate_noise_std_rad_s, kFloor);
+  // The filter knows its sensors' noise (positive: it needs positive measurement noise).
+  estimation::EkfParams p = estimation::matchedToSensors(setup.filter, setup.imu, setup.encoders,
+                                                         {.gyro_bias_rad_s = 1e-4,
+                                                          .accel_bias_mps2 = 1e-3,
+                                                          .encoder_speed_mps = 1e-3,
+                                                          .encoder_yaw_rate_rad_s = 1e-3});
   // Never trust the VIO more than its noise.
   p.vio_position_std_m = std::max(p.vio_position_std_m, vio.position_noise_std_m);
   p.vio_yaw_std_rad = std::max(p.vio_yaw_std_rad, vio.yaw_noise_std_rad);

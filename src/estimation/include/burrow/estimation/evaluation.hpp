@@ -19,6 +19,21 @@
 
 namespace burrow::estimation {
 
+/// Lower bounds for the spreads matchedToSensors() copies from the sensors (the filter needs
+/// positive noise even for a noiseless simulated sensor).
+struct SensorNoiseFloors {
+  double gyro_bias_rad_s{1e-6};         ///< initial gyro bias std [rad/s]
+  double accel_bias_mps2{1e-6};         ///< initial accelerometer bias std [m/s^2]
+  double encoder_speed_mps{1e-4};       ///< encoder speed std [m/s]
+  double encoder_yaw_rate_rad_s{1e-4};  ///< encoder yaw-rate std [rad/s]
+};
+
+/// `filter` told the noise of the sensors that feed it: the IMU's noise densities, bias random
+/// walks, gravity and initial bias spreads and the encoders' noise, each spread at least its floor.
+[[nodiscard]] EkfParams matchedToSensors(EkfParams filter, const sim::ImuNoiseParams& imu,
+                                         const sim::EncoderNoiseParams& encoders,
+                                         const SensorNoiseFloors& floors = {});
+
 /// One run's sensors, trajectory and filter. The seeds of imu, vio and encoders are derived from
 /// `seed` (their own seed fields are ignored).
 struct EvaluationConfig {
